@@ -1,0 +1,26 @@
+"""racketopt: tennis-racket design by optimisation of a racket-ball impact vibration model.
+
+The model (four masses, three springs, the hand as a damper) is written in CasADi,
+integrated with CVODES, and nested in IPOPT design problems. Quick use::
+
+    import racketopt as ro
+    cfg = ro.load_config("configs/paper_baseline.yaml")
+    curve = ro.sweet_spot_curve(cfg.params, cfg.spec, cfg.settings)
+    print(curve.sweet_spot)
+"""
+
+__version__ = "0.1.0"
+
+from .config import Config, ConfigError, from_dict, load as load_config  # noqa: E402
+from .metrics import contact_summary, first_peak_to_peak, spectrum  # noqa: E402
+from .model import ModelSpec  # noqa: E402
+from .modes import modes  # noqa: E402
+from .params import PAPER, ParameterError, Params  # noqa: E402
+from .simulate import SimSettings, alpha_samples, simulate  # noqa: E402
+from .sweetspot import peak_to_peak_at, sweet_spot_curve  # noqa: E402
+
+__all__ = [
+    "Config", "ConfigError", "ModelSpec", "PAPER", "ParameterError", "Params", "SimSettings",
+    "alpha_samples", "contact_summary", "first_peak_to_peak", "from_dict", "load_config", "modes",
+    "peak_to_peak_at", "simulate", "spectrum", "sweet_spot_curve",
+]

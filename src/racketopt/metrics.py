@@ -1,0 +1,226 @@
+"""Quantities computed from simulated impacts: peak-to-peak, spectrum, contact, hand force.
+
+Peaks between output samples
+----------------------------
+The first peak-to-peak is ``max alpha - min alpha`` over ``[0, w]``. A sampled extremum
+is refined by the vertex of the parabola through it and its two neighbours. For a
+vibration of angular frequency omega sampled every dt the error of that vertex is of
+order ``(omega dt)^4`` of the amplitude: at 358 Hz and dt = 10 us about 3e-7, far below
+the raw sampling error ``(omega dt)^2 / 8`` (6e-5). Every local extremum is refined (not
+only the largest sample), so two nearly equal peaks cannot swap wrongly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class PeakToPeak:
+    """First peak-to-peak of the angular acceleration (arrays: one entry per impact point).
+
+    Attributes
+    ----------
+    value : ndarray
+        ``max - min`` of alpha over the window [rad/s^2].
+    max, min : ndarray
+        Refined extreme values [rad/s^2].
+    t_max, t_min : ndarray
+        Times of the extremes [s].
+    """
+
+    value: np.ndarray
+    max: np.ndarray
+    min: np.ndarray
+    t_max: np.ndarray
+    t_min: np.ndarray
+
+
+def _refined_extreme(t: np.ndarray, a: np.ndarray, sign: float):
+    """Largest value of ``sign * a`` along the last axis, refined between samples."""
+    s = sign * a
+    dt = t[1] - t[0]
+    left, mid, right = s[..., :-2], s[..., 1:-1], s[..., 2:]
+    curvature = left - 2 * mid + right  # < 0 at a strict interior maximum
+    is_peak = (mid >= left) & (mid >= right) & (curvature < 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        shift = np.where(is_peak, 0.5 * (left - right) / curvature, 0.0)  # in samples, |shift| <= 0.5
+        vertex = np.where(is_peak, mid - 0.25 * (left - right) * shift, -np.inf)
+    candidates = np.concatenate([s[..., :1], vertex, s[..., -1:]], axis=-1)
+    times = np.concatenate(
+        [np.broadcast_to(t[:1], s[..., :1].shape), t[1:-1] + shift * dt,
+         np.broadcast_to(t[-1:], s[..., :1].shape)], axis=-1)
+    best = np.argmax(candidates, axis=-1)
+    value = np.take_along_axis(candidates, best[..., None], axis=-1)[..., 0]
+    when = np.take_along_axis(times, best[..., None], axis=-1)[..., 0]
+    return sign * value, when
+
+
+def first_peak_to_peak(t, alpha, window: float) -> PeakToPeak:
+    """First peak-to-peak of alpha over ``[0, window]``, refined between samples.
+
+    Parameters
+    ----------
+    t : array_like (nT,)
+        Uniform output times starting at 0 [s].
+    alpha : array_like (..., nT)
+        Angular acceleration [rad/s^2]; leading axes are impact points.
+    window : float
+        Window length w [s]; samples with ``t <= w`` are used.
+
+    Returns
+    -------
+    PeakToPeak
+    """
+    t = np.asarray(t, dtype=float)
+    alpha = np.asarray(alpha, dtype=float)
+    n = int(np.searchsorted(t, window * (1 + 1e-12), side="right"))
+    if n < 3:
+        raise ValueError(f"window {window} s holds fewer than 3 output samples")
+    tw, aw = t[:n], alpha[..., :n]
+    amax, tmax = _refined_extreme(tw, aw, 1.0)
+    amin, tmin = _refined_extreme(tw, aw, -1.0)
+    return PeakToPeak(value=amax - amin, max=amax, min=amin, t_max=tmax, t_min=tmin)
+
+
+@dataclass(frozen=True)
+class Spectrum:
+    """Single-sided amplitude spectrum of a signal.
+
+    Attributes
+    ----------
+    frequency : ndarray
+        Frequencies [Hz].
+    amplitude : ndarray
+        Amplitude in the signal's unit (a sinusoid of amplitude A that fills the record
+        shows a peak of about A).
+    peaks_hz : ndarray
+        Frequencies of the main peaks [Hz], ascending.
+    peak_amplitudes : ndarray
+        Their amplitudes.
+    """
+
+    frequency: np.ndarray
+    amplitude: np.ndarray
+    peaks_hz: np.ndarray
+    peak_amplitudes: np.ndarray
+
+    @property
+    def highest_peak_hz(self) -> float:
+        """Frequency of the largest peak [Hz]."""
+        return float(self.peaks_hz[np.argmax(self.peak_amplitudes)])
+
+
+def spectrum(t, signal, pad: int = 8, min_relative: float = 0.05, max_peaks: int = 6,
+             taper: str = "hann") -> Spectrum:
+    """FFT amplitude spectrum of ``signal`` over the whole run, with its peak frequencies.
+
+    The record is tapered with a Hann window (its side lobes would otherwise show as
+    false peaks next to the 70 Hz mode) and zero-padded ``pad`` times (a smooth
+    interpolation of the spectrum, not a finer resolution: that stays about ``2/T`` with
+    the taper). Amplitudes are corrected for the taper. Peaks are local maxima of at least
+    ``min_relative`` times the largest one, located by a parabola through the three
+    highest bins.
+
+    Parameters
+    ----------
+    t : array_like
+        Uniform times [s].
+    signal : array_like
+        Samples (e.g. alpha [rad/s^2]).
+    pad : int
+        Zero-padding factor.
+    min_relative : float
+        Smallest peak kept, as a fraction of the largest.
+    max_peaks : int
+        At most this many peaks (the largest ones).
+    taper : str
+        ``"hann"`` (default) or ``"none"`` (rectangular).
+
+    Returns
+    -------
+    Spectrum
+    """
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(signal, dtype=float)
+    n = x.size
+    dt = t[1] - t[0]
+    nfft = int(2 ** np.ceil(np.log2(n * pad)))
+    if taper not in ("hann", "none"):
+        raise ValueError(f"taper must be 'hann' or 'none' (got {taper!r})")
+    w = np.hanning(n) if taper == "hann" else np.ones(n)
+    amp = 2.0 * np.abs(np.fft.rfft((x - x.mean()) * w, nfft)) / w.sum()
+    freq = np.fft.rfftfreq(nfft, dt)
+    mid = amp[1:-1]
+    is_peak = (mid > amp[:-2]) & (mid >= amp[2:]) & (mid >= min_relative * amp.max())
+    idx = np.nonzero(is_peak)[0] + 1
+    idx = idx[np.argsort(amp[idx])[::-1][:max_peaks]]
+    l, c, r = amp[idx - 1], amp[idx], amp[idx + 1]
+    denom = l - 2 * c + r
+    shift = np.where(denom < 0, 0.5 * (l - r) / np.where(denom < 0, denom, -1), 0.0)
+    f_peaks = freq[idx] + shift * (freq[1] - freq[0])
+    a_peaks = c - 0.25 * (l - r) * shift
+    order = np.argsort(f_peaks)
+    return Spectrum(freq, amp, f_peaks[order], a_peaks[order])
+
+
+@dataclass(frozen=True)
+class ContactSummary:
+    """Ball-string contact of a unilateral-contact impact (racket initially at rest).
+
+    Attributes
+    ----------
+    contact_time : float
+        Time of the first release, when the compression d1 returns to 0 [s].
+    rebound_speed : float
+        Ball speed away from the racket at the end of the run, ``-x1'(end)`` [m/s].
+    e_apparent : float
+        Apparent coefficient of restitution ``e_A = -x1'(end) / v0``.
+    contacts : int
+        Number of separate contact phases within the run (re-contacts after release).
+    peak_contact_force : float
+        Largest contact force [N].
+    """
+
+    contact_time: float
+    rebound_speed: float
+    e_apparent: float
+    contacts: int
+    peak_contact_force: float
+
+
+def contact_phases(delta1) -> int:
+    """Number of separate phases with the ball pressing on the strings (d1 > 0)."""
+    pressing = np.asarray(delta1) > 0
+    starts = np.count_nonzero(pressing[1:] & ~pressing[:-1]) + int(pressing[0])
+    return int(starts)
+
+
+def hand_force_peak(hand_force) -> float:
+    """Largest magnitude of the hand force ``c x3'`` [N]."""
+    return float(np.max(np.abs(hand_force)))
+
+
+def contact_summary(impact) -> ContactSummary | None:
+    """Contact time, rebound speed and e_A of a unilateral-contact impact (None for linear).
+
+    Parameters
+    ----------
+    impact : racketopt.simulate.Impact
+        A run long enough for the ball to leave the strings.
+    """
+    from .simulate import release_time
+
+    if impact.spec.contact != "unilateral":
+        return None
+    v_end = impact.state("v1")[-1]
+    v0 = impact.params.v0
+    return ContactSummary(
+        contact_time=release_time(impact),
+        rebound_speed=float(-v_end),
+        e_apparent=float(-v_end / v0),
+        contacts=contact_phases(impact.delta1),
+        peak_contact_force=float(np.max(impact.contact_force)),
+    )
