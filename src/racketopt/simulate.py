@@ -154,26 +154,38 @@ def _chunks(n_points: int, threads: int) -> tuple[int, int]:
 
 
 @lru_cache(maxsize=128)
-def alpha_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: SimSettings,
-                   n_points: int) -> ca.Function:
-    """``alpha(theta[11], ps[1 x n]) -> [n x nT]``: angular acceleration at the output times.
+def impacts_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: SimSettings,
+                     n_points: int, with_states: bool = False) -> ca.Function:
+    """Many impact points at once, spread over threads: one stacked CVODES system per thread.
 
-    The points are split into one stacked CVODES system per thread, mapped over the
-    threads. Differentiable (forward sensitivities through CVODES), so the optimiser
-    calls it symbolically.
+    Returns
+    -------
+    casadi.Function
+        ``(theta[11], ps[1 x n]) -> alpha[n x nT]`` and, ``with_states``, also
+        ``Y[8n x nT]`` (point j in rows 8j..8j+7) and ``O[7n x nT]`` (outputs of point j
+        in rows 7j..7j+6). Differentiable (forward sensitivities through CVODES), so the
+        optimiser calls it symbolically.
     """
     count, size = _chunks(n_points, settings.n_threads)
-    f = _stacked_function(spec, t_end, n_intervals, settings, size, False)
+    f = _stacked_function(spec, t_end, n_intervals, settings, size, with_states)
     if count == 1 and size == n_points:
         return f
     theta = ca.MX.sym("theta", N_PARAMS)
     ps = ca.MX.sym("ps", 1, n_points)
     pad = count * size - n_points
     ps_padded = ca.horzcat(ps, ca.repmat(ps[:, -1], 1, pad)) if pad else ps
-    res = f.map(count, "thread", count)(theta, ps_padded)
+    res = f.map(count, "thread", count).call([theta, ps_padded])
     nT = n_intervals + 1
-    alpha = ca.vertcat(*ca.horzsplit(res, list(range(0, count * nT + 1, nT))))[:n_points, :]
-    return ca.Function("alpha", [theta, ps], [alpha], ["theta", "ps"], ["alpha"])
+    offsets = list(range(0, count * nT + 1, nT))
+    rows_per_point = [1, N_STATES, len(OUTPUT_NAMES)][: len(res)]
+    outs = [ca.vertcat(*ca.horzsplit(r, offsets))[: n_points * k, :] for r, k in zip(res, rows_per_point)]
+    return ca.Function("impacts", [theta, ps], outs, ["theta", "ps"], f.name_out())
+
+
+def alpha_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: SimSettings,
+                   n_points: int) -> ca.Function:
+    """``alpha(theta[11], ps[1 x n]) -> [n x nT]``: angular acceleration at the output times."""
+    return impacts_function(spec, t_end, n_intervals, settings, n_points, False)
 
 
 def alpha_samples(params: Params, ps, spec: ModelSpec = ModelSpec(), settings: SimSettings = SimSettings(),
