@@ -152,7 +152,7 @@ def cmd_solve(args) -> int:
     cfg = load(args.config)
     if cfg.design is None:
         raise BadInput(f"{cfg.source}: design: a solve needs a design section (variables, objective)")
-    result = solve_and_write(cfg, _out_dir(args, cfg), report=getattr(args, "report", False))
+    result = solve_and_write(cfg, _out_dir(args, cfg))
     return EXIT_OK if result.status == "optimal" else EXIT_SOLVER
 
 
@@ -184,7 +184,6 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("solve", help="solve the config's design problem")
     p.add_argument("config")
     p.add_argument("--out", help="output folder (default results/<name>)")
-    p.add_argument("--report", action="store_true", help="also write the sensitivity report")
     p.set_defaults(func=cmd_solve)
 
     p = sub.add_parser("reproduce", help="the paper's Figures 5-7 and its claims, checked")

@@ -552,7 +552,7 @@ def summary_table(result: SolveResult) -> str:
     return "\n".join(lines)
 
 
-def solve_and_write(cfg: Config, out, report: bool = False, log=print) -> SolveResult:
+def solve_and_write(cfg: Config, out, log=print) -> SolveResult:
     """Solve, print the summary table and write result.json, curves.csv and sweet_spot.png to ``out``."""
     from pathlib import Path
 
@@ -572,10 +572,6 @@ def solve_and_write(cfg: Config, out, report: bool = False, log=print) -> SolveR
         zone=o.zone if o.name == "wide_sweet_spot" else None,
         target=o.p if o.name in ("place_sweet_spot", "min_peak") else None)
     save_figure(fig, out / "sweet_spot.png")
-    if report:
-        from .report import write_report
-
-        write_report(cfg, out, result=result)
     write_json(out / "result.json", {**result.as_dict(), "provenance": provenance(cfg)})
     log("")
     log(summary_table(result))

@@ -207,14 +207,14 @@ def build_claims(res: Results) -> list[Claim]:
     ptp_sweet = float(res.ptp[P_SWEET].value)
     lo, hi = PTP_OFF_RANGE
     add(claim=f"First peak-to-peak at p = {P_OFF:+g} m (Fig. 5)",
-        paper="around 30e3 rad/s^2", computed=f"{ptp_off:.4g} rad/s^2",
+        paper="around 30e3 rad/s^2", computed=f"{ptp_off:.0f} rad/s^2 ({ptp_off / 1e3:.1f}e3)",
         tolerance=f"{lo:g} ... {hi:g} rad/s^2", holds=lo <= ptp_off <= hi,
         note=f"max - min of alpha over [0, {w_ms:g} ms], extremes refined between samples",
         value=ptp_off)
     ratio = ptp_sweet / ptp_off
     add(claim=f"Much lower at p = {P_SWEET:+g} m (Fig. 5)",
         paper=f"lower than at p = {P_OFF:+g} m",
-        computed=f"{ptp_sweet:.4g} rad/s^2 = {ratio:.2f} x",
+        computed=f"{ptp_sweet:.0f} rad/s^2 = {ratio:.2f} x the value at {P_OFF:+g} m",
         tolerance=f"ratio <= {PTP_RATIO_MAX:g}", holds=ratio <= PTP_RATIO_MAX,
         value=ptp_sweet)
 

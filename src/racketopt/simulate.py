@@ -103,6 +103,10 @@ def _integrator_options(settings: SimSettings) -> dict:
         "abstol": settings.atol,
         "reltol": settings.rtol,
         "linear_multistep_method": settings.method,
+        # Adams with fixed-point (functional) correction, the classical pairing for a
+        # non-stiff ODE: Newton's corrector diverged on stacked systems with the smoothed
+        # contact law (NaN states), functional iteration needs no Jacobian at all
+        "nonlinear_solver_iteration": "functional" if settings.method == "adams" else "newton",
         "max_num_steps": settings.max_num_steps,
         # sensitivities are error-controlled too: the optimiser relies on them
         "fsens_err_con": True,

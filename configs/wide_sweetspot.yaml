@@ -1,0 +1,47 @@
+# The main job: a racket whose low-vibration zone covers the centre of the face.
+# Minimise the worst first peak-to-peak of the rod's angular acceleration over the zone
+# 0 ... 0.15 m from G, choosing string stiffness, frame stiffnesses and the mass
+# distribution, while the racket keeps its total mass, its lowest vibration mode stays
+# above 60 Hz and the ball still leaves at 19 m/s or more (unilateral contact).
+name: wide_sweetspot
+description: Widen the low-vibration zone of the paper racket at fixed total mass.
+
+model:
+  formulation: paper
+  contact: unilateral       # the ball can only push: gives rebound speed
+  contact_smoothing: 1.0e-4 # m, softplus width of the contact force inside the optimiser
+  params: {}                # the paper racket is the baseline
+
+simulation:
+  window: 0.005             # s, first peak-to-peak window
+  rtol: 1.0e-8
+  atol: 1.0e-10
+
+sweep:
+  points: 81
+  level_factor: 1.5
+
+design:
+  variables:
+    k1: [5.0e+4, 1.2e+5]    # N/m, strings and ball
+    k2: [1.4e+5, 4.2e+5]    # N/m
+    k3: [3.0e+4, 1.2e+5]    # N/m
+    m2: [0.08, 0.20]        # kg
+    m3: [0.16, 0.28]        # kg
+    I: [0.025, 0.06]        # kg m^2
+  objective:
+    name: wide_sweet_spot
+    zone: [0.0, 0.15]       # m
+    points: 7
+    measure: worst
+  constraints:
+    total_mass: fixed       # m2 + m3 stays 0.36 kg
+    frequencies:
+      - {mode: 1, min: 60.0}  # Hz, lowest mode at the zone centre
+    rebound_speed: {min: 19.0}  # m/s, at every zone point
+  solver:
+    starts: 3
+    seed: 1
+    tol: 1.0e-6
+    max_iter: 150
+    samples: 251

@@ -1,0 +1,36 @@
+"""Shared test helpers: the independent exact solution (tests/reference.py) as a fixture."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+TESTS = Path(__file__).resolve().parent
+ROOT = TESTS.parent
+PAPER_CONFIG = ROOT / "configs" / "paper_baseline.yaml"
+
+
+def load_reference():
+    """tests/reference.py as a module, without needing tests/ to be a package."""
+    name = "racketopt_tests_reference"
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, TESTS / "reference.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="session")
+def ref():
+    """The exact matrix-exponential solution of the linear model (independent of racketopt)."""
+    return load_reference()
+
+
+@pytest.fixture(scope="session")
+def paper_config_path() -> Path:
+    return PAPER_CONFIG
