@@ -244,6 +244,7 @@ def build_problem(cfg: Config, scale: float) -> _Problem:
         "print_time": False,
         "ipopt.hessian_approximation": d.solver.hessian,
         "ipopt.mu_strategy": "adaptive",
+        "show_eval_warnings": False,  # failed integrations at trial points: IPOPT backs off
     }
     solver = ca.nlpsol("design", "ipopt", {"x": x, "f": f, "g": ca.vertcat(*g)}, opts)
     init = ca.Function("init", [z], [ca.mmax(A_obj.T).T if False else ca.vertcat(

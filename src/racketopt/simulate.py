@@ -111,6 +111,10 @@ def _integrator_options(settings: SimSettings) -> dict:
         # sensitivities are error-controlled too: the optimiser relies on them
         "fsens_err_con": True,
         "quad_err_con": True,
+        # a failed integration raises; the optimiser then shortens its step: no need for
+        # SUNDIALS' and CasADi's own messages on stderr
+        "disable_internal_warnings": True,
+        "show_eval_warnings": False,
     }
 
 
