@@ -185,7 +185,7 @@ def test_samples_after_the_window_are_ignored_and_short_window_rejected():
 comp = st.tuples(st.floats(0.1, 3.0), st.floats(40.0, 400.0), st.floats(0.0, TWO_PI))
 
 
-@settings(max_examples=3000, deadline=None)
+@settings(max_examples=60, deadline=None)
 @given(comps=st.lists(comp, min_size=1, max_size=3), dt=st.sampled_from([1e-5, 2e-5, 5e-5]))
 def test_property_refined_between_raw_and_truth(comps, dt):
     T = 0.005

@@ -48,14 +48,34 @@ def _refined_extreme(t: np.ndarray, a: np.ndarray, sign: float):
     with np.errstate(divide="ignore", invalid="ignore"):
         shift = np.where(is_peak, 0.5 * (left - right) / curvature, 0.0)  # in samples, |shift| <= 0.5
         vertex = np.where(is_peak, mid - 0.25 * (left - right) * shift, -np.inf)
-    candidates = np.concatenate([s[..., :1], vertex, s[..., -1:]], axis=-1)
-    times = np.concatenate(
-        [np.broadcast_to(t[:1], s[..., :1].shape), t[1:-1] + shift * dt,
-         np.broadcast_to(t[-1:], s[..., :1].shape)], axis=-1)
+    # an extreme inside the first or last interval: the parabola through the three end
+    # samples, its vertex kept only when it falls inside that end interval
+    first_v, first_t = _end_vertex(s[..., 0], s[..., 1], s[..., 2], t[1], dt, -1.0)
+    last_v, last_t = _end_vertex(s[..., -3], s[..., -2], s[..., -1], t[-2], dt, 1.0)
+    candidates = np.concatenate([first_v[..., None], vertex, last_v[..., None]], axis=-1)
+    times = np.concatenate([first_t[..., None], t[1:-1] + shift * dt, last_t[..., None]], axis=-1)
     best = np.argmax(candidates, axis=-1)
     value = np.take_along_axis(candidates, best[..., None], axis=-1)[..., 0]
     when = np.take_along_axis(times, best[..., None], axis=-1)[..., 0]
     return sign * value, when
+
+
+def _end_vertex(left, mid, right, t_mid: float, dt: float, side: float):
+    """Largest value of the parabola through three end samples over the end interval.
+
+    ``side`` is -1 for the first interval (between ``left`` and ``mid``), +1 for the last
+    (between ``mid`` and ``right``). Returns (value, time).
+    """
+    end = left if side < 0 else right
+    t_end = t_mid + side * dt
+    curvature = left - 2 * mid + right
+    with np.errstate(divide="ignore", invalid="ignore"):
+        shift = 0.5 * (left - right) / curvature
+        inside = (curvature < 0) & (side * shift > 0) & (side * shift < 1)
+        vertex = mid - 0.25 * (left - right) * shift
+    value = np.where(inside, np.maximum(vertex, end), end)
+    when = np.where(inside & (vertex > end), t_mid + np.where(inside, shift, 0.0) * dt, t_end)
+    return value, when
 
 
 def first_peak_to_peak(t, alpha, window: float) -> PeakToPeak:

@@ -112,6 +112,8 @@ def width_at(p: np.ndarray, values: np.ndarray, f, p_star: float, level: float):
     -------
     (lo, hi), (clipped_low, clipped_high)
     """
+    if level < f(np.array([p_star]))[0]:
+        return (p_star, p_star), (False, False)  # nothing is below the level
     i = int(np.clip(np.searchsorted(p, p_star), 0, p.size - 1))
     if values[i] > level:  # the grid point next to the refined minimum may sit above L
         i = int(np.argmin(values))
