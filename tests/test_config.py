@@ -159,17 +159,13 @@ def _tagged(marker: Path) -> dict[str, str]:
         "name tag": edit("    m2: 0.12\n", "    m2: !!python/name:os.system  #<-\n"),
         "mapping tag": edit("  params:\n", "  params: !!python/object:racketopt.params.Params  #<-\n"),
         "list position": BASE + edit("    k1: [5.0e+4, 9.0e+4]\n",
-                                     f'    k1: !!python/object/apply:os.system [5.0e+4, 9.0e+4]  #<-\n',
+                                     '    k1: !!python/object/apply:os.system [5.0e+4, 9.0e+4]  #<-\n',
                                      DESIGN),
-        "whole document": f"--- !!python/object/new:dict  #<-\n" + BASE,
+        "whole document": "--- !!python/object/new:dict  #<-\n" + BASE,
     }
 
 
 TAG_CASES = ["scalar position", "name tag", "mapping tag", "list position", "whole document"]
-TAG_ACCEPTED = pytest.mark.xfail(strict=True, reason=(
-    "BUG: config._walk builds mappings and sequences from the node structure and never looks "
-    "at the node's tag, so a !!python/object tag on a mapping or a sequence is silently dropped "
-    "and the config accepted (not constructed, but not rejected either)"))
 
 
 @pytest.mark.parametrize("case", TAG_CASES)
@@ -186,9 +182,9 @@ def test_python_tags_are_never_constructed(tmp_path, case):
 
 @pytest.mark.parametrize("case", [
     "scalar position", "name tag",
-    pytest.param("mapping tag", marks=TAG_ACCEPTED),
-    pytest.param("list position", marks=TAG_ACCEPTED),
-    pytest.param("whole document", marks=TAG_ACCEPTED),
+    "mapping tag",
+    "list position",
+    "whole document",
 ])
 def test_python_tags_are_rejected(tmp_path, case):
     path = tmp_path / "tagged.yaml"
@@ -199,9 +195,6 @@ def test_python_tags_are_rejected(tmp_path, case):
     assert f"{path}:{marked_line(text)}:" in str(info.value)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG (minor): a rejected tag on a scalar (e.g. "
-                   "!!python/name:os.system) is reported as 'invalid YAML' without the dotted key, "
-                   "although _walk knows the key")
 def test_python_tag_error_names_the_key(tmp_path):
     path = tmp_path / "tagged.yaml"
     path.write_text(_tagged(tmp_path / "pwned")["name tag"])
@@ -260,9 +253,6 @@ def test_empty_sections_take_defaults():
     assert cfg.design is None
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: v0 = 0 (no impact) is accepted; `racketopt simulate` "
-                   "then fails with exit 1 (spectrum.highest_peak_hz on an empty peak list) instead "
-                   "of a bad-input error")
 def test_zero_ball_speed_rejected():
     with pytest.raises(ConfigError) as info:
         loads(edit("    v0: 30.0\n", "    v0: 0.0\n"), "v0.yaml")
@@ -294,9 +284,6 @@ def test_with_changes_revalidates(paper_config_path):
         assert key in str(info.value) and info.value.key == key
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: with_changes re-parses a YAML dump of the edited data "
-                   "under the original file name, so its errors cite the file with line numbers of "
-                   "that dump (k1 is line 14 of the file, the error says line 11)")
 def test_with_changes_error_line_is_not_misleading(paper_config_path):
     cfg = load(paper_config_path)
     with pytest.raises(ConfigError) as info:

@@ -136,11 +136,9 @@ def test_extreme_at_window_end_sample_is_close(where):
     assert vmax - float(pk.max) <= 2 * wdt**2 / 8 * 2.0
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: an extreme inside the first or last sampling interval "
-                   "of the window is not refined (only interior local maxima get the parabola), "
-                   "so its error is the raw (omega dt)^2 one, not (omega dt)^4")
 @pytest.mark.parametrize("where", ["start", "end"])
 def test_extreme_inside_first_or_last_interval_is_refined(where):
+    """Found in review: the end intervals were once left unrefined ((omega dt)^2 error)."""
     dt, T = 5e-5, 0.005
     g = _end_interval_signal(where, T, dt)
     t = grid(T, dt)

@@ -192,10 +192,8 @@ def test_reciprocal_sweet_spot_matches_brute_force(ref, cfg):
     assert curve.min_peak_to_peak == pytest.approx(v_true, rel=1e-4)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: with a level below the curve's minimum the width "
-                   "should be 0 (no point is <= L), but width_at extrapolates a crossing from two "
-                   "points that are both above L and reports a positive width")
 def test_level_below_the_minimum_gives_zero_width(cfg, curves):
+    """Found in review: width_at once extrapolated a crossing from two points above L."""
     level = 0.987 * curves[81].min_peak_to_peak  # about 7700 rad/s^2
     for points in (21, 81):
         curve = _curve(cfg, points=points, level=level)

@@ -33,7 +33,7 @@ def _impact_point(cfg, args) -> float:
     try:
         return cfg.params.check_impact_point(args.p, "--p")
     except ParameterError as exc:
-        raise BadInput(str(exc)) from None
+        raise BadInput(f"{cfg.source}: {exc}") from None
 
 
 def cmd_validate(args) -> int:
@@ -156,14 +156,21 @@ def cmd_solve(args) -> int:
     return EXIT_OK if result.status == "optimal" else EXIT_SOLVER
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with bad arguments reported as one line (exit code 2)."""
+
+    def error(self, message):
+        self.exit(EXIT_BAD_INPUT, f"racketopt: error: {message} (see racketopt --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of all subcommands."""
     from . import __version__
 
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="racketopt", description="Tennis-racket design by optimisation of the racket-ball impact model.")
     parser.add_argument("--version", action="version", version=f"racketopt {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
 
     p = sub.add_parser("simulate", help="one impact: time series and summary")
     p.add_argument("config")

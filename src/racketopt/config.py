@@ -53,7 +53,13 @@ class _Tree:
         return ConfigError(self.source, self.line(key), key, message)
 
 
+_PLAIN_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")
+
+
 def _walk(loader: yaml.SafeLoader, node, path: str, lines: dict[str, int], source: str):
+    if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)) and node.tag not in _PLAIN_TAGS:
+        raise ConfigError(source, node.start_mark.line + 1, path or "(top)",
+                          f"tag {node.tag!r} is not allowed: a config holds plain data only")
     if isinstance(node, yaml.MappingNode):
         out: dict[str, Any] = {}
         for key_node, value_node in node.value:
@@ -74,7 +80,11 @@ def _walk(loader: yaml.SafeLoader, node, path: str, lines: dict[str, int], sourc
             lines[sub] = item.start_mark.line + 1
             items.append(_walk(loader, item, sub, lines, source))
         return items
-    return loader.construct_object(node)
+    try:
+        return loader.construct_object(node)
+    except yaml.constructor.ConstructorError as exc:
+        raise ConfigError(source, node.start_mark.line + 1, path or "(top)",
+                          f"not allowed: {(exc.problem or 'unknown tag').strip()}") from None
 
 
 def _load_tree(text: str, source: str) -> _Tree:
@@ -281,7 +291,10 @@ class Config:
                 if not isinstance(node, dict):
                     raise ConfigError(self.source, None, dotted, "is not a section")
             node[parts[-1]] = value
-        return from_dict(raw, source=self.source, name=self.name)
+        try:
+            return from_dict(raw, source=f"{self.source} (changed in code)", name=self.name)
+        except ConfigError as exc:  # its line numbers would be those of a re-dump: drop them
+            raise ConfigError(exc.source, None, exc.key, exc.message) from None
 
 
 # ----------------------------------------------------------------------------- parsing
@@ -456,9 +469,30 @@ def _parse_design(tree: _Tree, spec: ModelSpec, params: Params) -> Design | None
             pass
         variables.append(Variable(name, lower, upper, start))
     objective = _parse_objective(tree, d, params)
+    _check_points_stay_on_rod(tree, objective, variables, params)
     constraints = _parse_constraints(tree, d, spec, params, {v.name for v in variables})
     solver = _parse_solver(tree, d)
     return Design(tuple(variables), objective, constraints, solver)
+
+
+def _check_points_stay_on_rod(tree: _Tree, objective: Objective, variables: list, params: Params):
+    """With l1 or l2 as design variables, every objective point must stay on the shortest rod."""
+    bounds = {v.name: v for v in variables}
+    lo = -(bounds["l1"].lower if "l1" in bounds else params.l1)
+    hi = bounds["l2"].lower if "l2" in bounds else params.l2
+    points = [objective.p] if objective.p is not None else list(objective.zone)
+    if objective.name == "place_sweet_spot":
+        points = [objective.p - objective.neighbour, objective.p + objective.neighbour]
+    for p in points:
+        if not lo <= p <= hi:
+            key = "design.objective.p" if objective.p is not None else "design.objective.zone"
+            raise tree.error(key, f"impact point {p:g} m leaves the rod [{lo:g}, {hi:g}] m "
+                             "of the shortest l1/l2 the design variables allow")
+    for name in ("p_min", "p_max"):
+        value = tree.data.get("sweep", {}).get(name)
+        if value is not None and not lo <= float(value) <= hi:
+            raise tree.error(f"sweep.{name}", f"{value} m leaves the rod [{lo:g}, {hi:g}] m "
+                             "of the shortest l1/l2 the design variables allow")
 
 
 def _parse_objective(tree: _Tree, d: dict, params: Params) -> Objective:

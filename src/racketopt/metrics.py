@@ -129,7 +129,9 @@ class Spectrum:
 
     @property
     def highest_peak_hz(self) -> float:
-        """Frequency of the largest peak [Hz]."""
+        """Frequency of the largest peak [Hz] (nan for a signal without peaks)."""
+        if self.peaks_hz.size == 0:
+            return float("nan")
         return float(self.peaks_hz[np.argmax(self.peak_amplitudes)])
 
 

@@ -404,7 +404,8 @@ def verify(cfg: Config, params: Params, level: float | None = None) -> Verified:
         scale = max(abs(lo or 0), abs(hi or 0), 1e-12)
         ok = (lo is None or value >= lo - FEASIBILITY_TOL * scale) and (hi is None or value <= hi + FEASIBILITY_TOL * scale)
         active = (lo is not None and abs(value - lo) <= 1e-3 * scale) or (hi is not None and abs(value - hi) <= 1e-3 * scale)
-        constraints.append({"name": name, "value": value, "lower": lo, "upper": hi, "unit": unit,
+        bound = lo if hi is None else hi if lo is None else (lo if lo == hi else [lo, hi])
+        constraints.append({"name": name, "value": value, "bound": bound, "lower": lo, "upper": hi, "unit": unit,
                             "holds": bool(ok), "active": bool(active)})
 
     c = d.constraints
@@ -415,7 +416,9 @@ def verify(cfg: Config, params: Params, level: float | None = None) -> Verified:
     if c.frequencies:
         from .modes import modes
 
-        m = modes(params, reference_point(cfg), cfg.spec)
+        # undamped natural frequencies (c = 0), the quantity the NLP bounds; modes() takes
+        # them from the eigenvalues of the state matrix, independently of the closed form
+        m = modes(params.replace(c=0.0), reference_point(cfg), cfg.spec)
         for mode, lo, hi in c.frequencies:
             record(f"frequency_mode_{mode}", float(m.frequencies_hz[mode - 1]), lo, hi, "Hz")
     if c.rebound_speed_min is not None or c.e_apparent_min is not None or c.hand_force_max is not None:
@@ -525,8 +528,8 @@ def summary_table(result: SolveResult) -> str:
     lines.append(f"{'variable':<10}{'baseline':>14}{'optimum':>14}{'change':>10}  bounds")
     for v in d.variables:
         b, o = getattr(result.baseline, v.name), getattr(result.optimum, v.name)
-        lines.append(f"{v.name:<10}{b:>14.6g}{o:>14.6g}{(o - b) / b * 100:>+9.1f}%  [{v.lower:g}, {v.upper:g}] "
-                     f"{UNITS[v.name]}")
+        change = f"{(o - b) / b * 100:>+9.1f}%" if b != 0 else f"{'n/a':>10}"
+        lines.append(f"{v.name:<10}{b:>14.6g}{o:>14.6g}{change}  [{v.lower:g}, {v.upper:g}] {UNITS[v.name]}")
     bv, ov = result.baseline_verified, result.optimum_verified
     unit = "rad/s^2" if d.objective.name != "place_sweet_spot" or d.objective.keep == "quiet" else ""
     lines += ["", f"{'objective':<24}{'baseline':>14}{'optimum':>14}",

@@ -38,7 +38,7 @@ DESCRIPTIONS: dict[str, str] = {
     "p": "impact point: distance from G along the rod",
 }
 
-_POSITIVE = ("m1", "m2", "m3", "I", "k1", "k2", "k3", "l1", "l2")
+_POSITIVE = ("m1", "m2", "m3", "I", "k1", "k2", "k3", "l1", "l2", "v0")
 _NON_NEGATIVE = ("c",)
 
 
