@@ -465,8 +465,6 @@ def _parse_design(tree: _Tree, spec: ModelSpec, params: Params) -> Design | None
             Params().replace(**{name: upper})
         except ParameterError as exc:
             raise tree.error(key, f"bounds: {str(exc).partition(': ')[2]}") from None
-        if name in ("l1", "l2"):
-            pass
         variables.append(Variable(name, lower, upper, start))
     objective = _parse_objective(tree, d, params)
     _check_points_stay_on_rod(tree, objective, variables, params)

@@ -247,8 +247,8 @@ def build_problem(cfg: Config, scale: float) -> _Problem:
         "show_eval_warnings": False,  # failed integrations at trial points: IPOPT backs off
     }
     solver = ca.nlpsol("design", "ipopt", {"x": x, "f": f, "g": ca.vertcat(*g)}, opts)
-    init = ca.Function("init", [z], [ca.mmax(A_obj.T).T if False else ca.vertcat(
-        *[ca.mmax(A_obj[j, :]) for j in range(n_obj)]), ca.vertcat(*[ca.mmin(A_obj[j, :]) for j in range(n_obj)])])
+    init = ca.Function("init", [z], [ca.vertcat(*[ca.mmax(A_obj[j, :]) for j in range(n_obj)]),
+                                     ca.vertcat(*[ca.mmin(A_obj[j, :]) for j in range(n_obj)])])
     lbx = np.r_[np.zeros(nv), -np.inf * np.ones(n_slack)]
     ubx = np.r_[np.ones(nv), np.inf * np.ones(n_slack)]
     return _Problem(cfg, names, lower, upper, solver, lbx, ubx, np.array(lbg), np.array(ubg), n_slack,
