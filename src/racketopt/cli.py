@@ -93,22 +93,14 @@ def cmd_simulate(args) -> int:
     return EXIT_OK
 
 
-def run_sweep(cfg, params=None):
-    """Sweet-spot curve of a config's model (``params`` overrides the baseline design)."""
-    from .sweetspot import sweet_spot_curve
-
-    s = cfg.sweep
-    return sweet_spot_curve(params or cfg.params, cfg.spec, cfg.settings, s.p_min, s.p_max, s.points,
-                            s.level, s.level_factor)
-
-
 def cmd_sweep(args) -> int:
     from . import plots
     from .config import load
     from .output import provenance, save_figure, write_columns, write_json
+    from .sweetspot import curve_for_config
 
     cfg = load(args.config)
-    curve = run_sweep(cfg)
+    curve = curve_for_config(cfg)
     out = _out_dir(args, cfg, "sweep")
     write_columns(out / "sweep.csv", plots.curve_arrays(curve))
     save_figure(plots.sweet_spot_figure([(cfg.name, curve)], f"Sweet-spot curve: {cfg.name}"),

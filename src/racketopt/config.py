@@ -8,7 +8,6 @@ tags), every key is checked against the schema, and every problem is reported as
 from __future__ import annotations
 
 import copy
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,7 +16,7 @@ from typing import Any
 import yaml
 
 from .model import CONTACTS, FORMULATIONS, ModelSpec
-from .params import PARAM_NAMES, UNITS, ParameterError, Params
+from .params import PARAM_NAMES, ParameterError, Params
 from .simulate import METHODS, SimSettings
 
 OBJECTIVES = ("min_peak", "wide_sweet_spot", "place_sweet_spot")
@@ -263,6 +262,8 @@ class Config:
         Impact point of ``simulate`` and ``modes`` [m].
     sweep : SweepSettings
     design : Design or None
+    contact_smoothing : float
+        Softplus width [m] of unilateral contact inside the optimisation.
     raw : dict
         The config as plain data (for provenance and for edits).
     """
@@ -275,6 +276,7 @@ class Config:
     p: float
     sweep: SweepSettings
     design: Design | None
+    contact_smoothing: float
     raw: dict = field(repr=False, compare=False)
 
     def with_changes(self, changes: dict[str, Any]) -> "Config":
@@ -606,15 +608,12 @@ def _parse(tree: _Tree, name: str | None) -> Config:
     settings, p = _parse_simulation(tree, params)
     sweep = _parse_sweep(tree, params)
     design = _parse_design(tree, spec, params)
-    if design is not None and spec.contact == "unilateral":
-        spec = dataclasses.replace(spec, smoothing=0.0)
     raw_name = tree.data.get("name", name)
     if raw_name is not None and not isinstance(raw_name, str):
         raise tree.error("name", "must be text")
     cfg_name = raw_name or "config"
     raw = copy.deepcopy(tree.data)
-    raw.setdefault("model", {})["contact_smoothing"] = smoothing
-    return Config(cfg_name, tree.source, spec, params, settings, p, sweep, design, raw)
+    return Config(cfg_name, tree.source, spec, params, settings, p, sweep, design, smoothing, raw)
 
 
 def loads(text: str, source: str = "<string>", name: str | None = None) -> Config:
@@ -644,13 +643,3 @@ def from_dict(data: dict, source: str = "<dict>", name: str | None = None) -> Co
     """Build a config from plain data (as a script would); validated like a file."""
     text = yaml.safe_dump(data, sort_keys=False)
     return loads(text, source, name or data.get("name"))
-
-
-def contact_smoothing(cfg: Config) -> float:
-    """Softplus width [m] used for unilateral contact inside the optimisation."""
-    return float(cfg.raw.get("model", {}).get("contact_smoothing", 1e-5))
-
-
-def describe_params(params: Params) -> str:
-    """``name = value unit`` lines of every model parameter."""
-    return "\n".join(f"{n:>3} = {getattr(params, n):<10g} {UNITS[n]}" for n in PARAM_NAMES)

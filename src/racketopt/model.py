@@ -143,12 +143,13 @@ class ImpactModel:
     def state_matrix(self, params: Params, p: float) -> np.ndarray:
         """The 8x8 matrix ``A`` of ``dy/dt = A y`` (linear contact) at impact point ``p``.
 
-        For unilateral contact this is the matrix while the ball is in contact.
+        For unilateral contact this is the matrix while the ball is in contact (taken
+        from the linear-contact model, so a smoothed law does not bend it).
         """
+        if self.spec.contact != "linear":
+            return get_model(self.spec.linearised()).state_matrix(params, p)
         P = np.r_[params.as_list(), float(p)]
-        y_in_contact = np.zeros(N_STATES)
-        y_in_contact[0] = 1e-3  # any compression: the law is linear there
-        return np.array(self._jac(y_in_contact, P))
+        return np.array(self._jac(np.zeros(N_STATES), P))
 
 
 @lru_cache(maxsize=None)

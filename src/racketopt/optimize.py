@@ -28,13 +28,12 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from .config import Config, contact_smoothing
-from .metrics import first_peak_to_peak
-from .model import N_PARAMS, N_STATES, OUTPUT_NAMES, ModelSpec
+from .config import Config
+from .model import N_STATES, OUTPUT_NAMES, STATE_NAMES, ModelSpec
 from .numeric import evaluate
 from .params import PARAM_NAMES, Params
-from .simulate import SimSettings, impacts_function, simulate
-from .sweetspot import SweetSpot, sweet_spot_curve
+from .simulate import SimSettings, impacts_function, simulate_many
+from .sweetspot import SweetSpot, curve_for_config, peak_to_peak_at
 
 LSE_SHARPNESS = 200.0  # log-sum-exp sharpness, in units of the baseline peak-to-peak
 PLACE_GRID = 17  # coarse grid along the rod for place_sweet_spot
@@ -126,12 +125,6 @@ class _Problem:
     points: np.ndarray
     constraint_rows: list[tuple[str, slice, float | None, float | None]]
 
-    def theta_of(self, z: np.ndarray) -> np.ndarray:
-        theta = np.array(self.cfg.params.as_list())
-        idx = [PARAM_NAMES.index(n) for n in self.names]
-        theta[idx] = self.lower + (self.upper - self.lower) * z
-        return theta
-
 
 def _settings_for_nlp(cfg: Config) -> SimSettings:
     s = cfg.settings
@@ -144,7 +137,7 @@ def _settings_for_nlp(cfg: Config) -> SimSettings:
 
 def _nlp_spec(cfg: Config) -> ModelSpec:
     if cfg.spec.contact == "unilateral":
-        return ModelSpec(cfg.spec.formulation, "unilateral", contact_smoothing(cfg))
+        return ModelSpec(cfg.spec.formulation, "unilateral", cfg.contact_smoothing)
     return cfg.spec
 
 
@@ -224,14 +217,14 @@ def build_problem(cfg: Config, scale: float) -> _Problem:
                 -ca.inf if lo is None else lo, ca.inf if hi is None else hi, lo, hi)
     if need_states:
         Y, O = res[1], res[2]
-        v1_end = ca.vertcat(*[Y[8 * j + 4, -1] for j in range(n_obj)])
+        v1_end = ca.vertcat(*[Y[N_STATES * j + STATE_NAMES.index("v1"), -1] for j in range(n_obj)])
         if c.rebound_speed_min is not None:
             add("rebound_speed", -v1_end, c.rebound_speed_min, ca.inf, c.rebound_speed_min, None)
         if c.e_apparent_min is not None:
             add("e_apparent", -v1_end / theta[PARAM_NAMES.index("v0")], c.e_apparent_min, ca.inf,
                 c.e_apparent_min, None)
         if c.hand_force_max is not None:
-            hand = ca.vertcat(*[O[7 * j + OUTPUT_NAMES.index("hand_force"), :] for j in range(n_obj)])
+            hand = ca.vertcat(*[O[len(OUTPUT_NAMES) * j + OUTPUT_NAMES.index("hand_force"), :] for j in range(n_obj)])
             add("hand_force", hand / c.hand_force_max, -1.0, 1.0, None, c.hand_force_max)
 
     x = ca.vertcat(z, *slacks)
@@ -382,12 +375,8 @@ def verify(cfg: Config, params: Params, level: float | None = None) -> Verified:
     o = d.objective
     fine = cfg.settings.tighter(100.0, d.solver.verify_refine)
     points = objective_points(cfg)
-    from .sweetspot import peak_to_peak_at
-
     pp = peak_to_peak_at(params, points, cfg.spec, fine)
-    s = cfg.sweep
-    curve = sweet_spot_curve(params, cfg.spec, fine, s.p_min, s.p_max, s.points,
-                             s.level if level is None else level, s.level_factor)
+    curve = curve_for_config(cfg, params, fine, level)
     if o.name == "wide_sweet_spot":
         w = np.ones(points.size) if o.weights is None else np.array(o.weights)
         objective = float(pp.max()) if o.measure == "worst" else float(np.dot(w / w.sum(), pp))
@@ -422,11 +411,9 @@ def verify(cfg: Config, params: Params, level: float | None = None) -> Verified:
         for mode, lo, hi in c.frequencies:
             record(f"frequency_mode_{mode}", float(m.frequencies_hz[mode - 1]), lo, hi, "Hz")
     if c.rebound_speed_min is not None or c.e_apparent_min is not None or c.hand_force_max is not None:
-        speeds, hands = [], []
-        for p in points:
-            imp = simulate(params, float(p), cfg.spec, fine, t_end=fine.window)
-            speeds.append(-imp.state("v1")[-1])
-            hands.append(float(np.max(np.abs(imp.hand_force))))
+        impacts = simulate_many(params, points, cfg.spec, fine, t_end=fine.window)
+        speeds = [-imp.state("v1")[-1] for imp in impacts]
+        hands = [float(np.max(np.abs(imp.hand_force))) for imp in impacts]
         if c.rebound_speed_min is not None:
             record("rebound_speed", float(min(speeds)), c.rebound_speed_min, None, "m/s")
         if c.e_apparent_min is not None:
@@ -486,7 +473,7 @@ def solve(cfg: Config, log=print) -> SolveResult:
                                      {k: float(v) for k, v in design.items()}))
         log(f"  start {i + 1}/{len(starts)}: {status}, objective {fval:.6g}, {iters} iterations")
         if success and (best is None or fval < best[0]):
-            best = (fval, z, lam_g)
+            best = (fval, outcomes[-1].design, lam_g)
     baseline_verified = verify(cfg, cfg.params)
     iterations = sum(o.iterations for o in outcomes)
     if best is None:
@@ -498,9 +485,8 @@ def solve(cfg: Config, log=print) -> SolveResult:
         message = "IPOPT did not succeed from any start: " + "; ".join(sorted({o.return_status for o in outcomes}))
         return SolveResult("failed", message, cfg, cfg.params, optimum, baseline_verified, optimum_verified,
                            outcomes, time.perf_counter() - t0, iterations, pick.objective)
-    fval, z, lam_g = best
-    optimum = cfg.params.replace(**{n: float(v) for n, v in zip(problem.names, problem.theta_of(z)[
-        [PARAM_NAMES.index(n) for n in problem.names]])})
+    fval, design, lam_g = best
+    optimum = cfg.params.replace(**design)
     optimum_verified = verify(cfg, optimum, baseline_verified.sweet_spot.level)
     multipliers = {}
     if lam_g is not None:

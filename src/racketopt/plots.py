@@ -66,7 +66,7 @@ def sweet_spot_figure(curves, title: str = "Sweet-spot curve", zone=None, target
             y = s.level * KRAD
             ax.annotate("", xy=(lo, y), xytext=(hi, y),
                         arrowprops=dict(arrowstyle="<->", color=color, lw=1.2))
-            ax.text(0.5 * (lo + hi), y, f"width {s.width * 100:.1f} cm", color=color,
+            ax.text(0.5 * (lo + hi), y, f"width {s.width * 100:.1f} cm at {y:.1f}×10³ rad/s²", color=color,
                     ha="center", va="bottom", fontsize=8)
     ax.set_xlabel("impact point p (distance from G along the rod) [m]")
     ax.set_ylabel("first peak-to-peak of α [10³ rad/s²]")

@@ -274,15 +274,31 @@ class Impact:
         return self.states[:, STATE_NAMES.index(name)]
 
 
+def simulate_many(params: Params, ps, spec: ModelSpec = ModelSpec(), settings: SimSettings = SimSettings(),
+                  t_end: float | None = None) -> list[Impact]:
+    """Full time series of several impact points [m] from one mapped integration.
+
+    The horizon is ``settings.duration`` (or ``t_end``) [s].
+    """
+    ps = [params.check_impact_point(p) for p in np.atleast_1d(np.asarray(ps, dtype=float)).ravel()]
+    if not ps:
+        raise ValueError("no impact points given")
+    t = settings.grid(t_end)
+    f = impacts_function(spec, float(t[-1]), t.size - 1, settings, len(ps), True)
+    _alpha, Y, O = evaluate(f, params.as_list(), ps)
+    n_out = len(OUTPUT_NAMES)
+    impacts = []
+    for j, p in enumerate(ps):
+        out = dict(zip(OUTPUT_NAMES, O[n_out * j:n_out * (j + 1)]))
+        states = Y[N_STATES * j:N_STATES * (j + 1)].T.copy()
+        impacts.append(Impact(t=t, states=states, p=p, params=params, spec=spec, settings=settings, **out))
+    return impacts
+
+
 def simulate(params: Params = Params(), p: float = 0.0, spec: ModelSpec = ModelSpec(),
              settings: SimSettings = SimSettings(), t_end: float | None = None) -> Impact:
     """Simulate one impact at point ``p`` [m] over ``settings.duration`` (or ``t_end``) [s]."""
-    p = params.check_impact_point(p)
-    t = settings.grid(t_end)
-    f = _stacked_function(spec, float(t[-1]), t.size - 1, settings, 1, True)
-    _alpha, Y, O = evaluate(f, params.as_list(), [p])
-    out = dict(zip(OUTPUT_NAMES, O))
-    return Impact(t=t, states=Y.T.copy(), p=p, params=params, spec=spec, settings=settings, **out)
+    return simulate_many(params, [p], spec, settings, t_end)[0]
 
 
 @lru_cache(maxsize=16)

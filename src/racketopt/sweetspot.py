@@ -105,14 +105,15 @@ def locate_sweet_spot(p: np.ndarray, values: np.ndarray, f):
     return _zoom_minimum(f, float(p[0]), float(p[-1]), float(p[i]), float(values[i]), step)
 
 
-def width_at(p: np.ndarray, values: np.ndarray, f, p_star: float, level: float):
-    """Connected interval around ``p_star`` where the curve stays <= ``level``.
+def width_at(p: np.ndarray, values: np.ndarray, f, p_star: float, minimum: float, level: float):
+    """Connected interval around the sweet spot ``p_star`` (curve value ``minimum``) where
+    the curve stays <= ``level``.
 
     Returns
     -------
     (lo, hi), (clipped_low, clipped_high)
     """
-    if level < f(np.array([p_star]))[0]:
+    if level < minimum:
         return (p_star, p_star), (False, False)  # nothing is below the level
     i = int(np.clip(np.searchsorted(p, p_star), 0, p.size - 1))
     if values[i] > level:  # the grid point next to the refined minimum may sit above L
@@ -167,6 +168,25 @@ def sweet_spot_curve(params: Params = Params(), spec: ModelSpec = ModelSpec(),
     values = f(p)
     p_star, v_star = locate_sweet_spot(p, values, f)
     L = float(level) if level is not None else level_factor * v_star
-    interval, clipped = width_at(p, values, f, p_star, L)
+    interval, clipped = width_at(p, values, f, p_star, v_star, L)
     return SweetSpot(p=p, peak_to_peak=values, sweet_spot=p_star, min_peak_to_peak=v_star,
                      level=L, interval=interval, width=interval[1] - interval[0], clipped=clipped)
+
+
+def curve_for_config(cfg, params: Params | None = None, settings: SimSettings | None = None,
+                     level: float | None = None) -> SweetSpot:
+    """The sweet-spot curve a config's ``sweep`` section asks for.
+
+    Parameters
+    ----------
+    cfg : racketopt.config.Config
+    params : Params, optional
+        Design to sweep (default the config's baseline).
+    settings : SimSettings, optional
+        Simulation settings (default the config's).
+    level : float, optional
+        Width level [rad/s^2] overriding the config's (e.g. a baseline's level).
+    """
+    s = cfg.sweep
+    return sweet_spot_curve(params or cfg.params, cfg.spec, settings or cfg.settings, s.p_min, s.p_max,
+                            s.points, s.level if level is None else level, s.level_factor)
