@@ -51,7 +51,7 @@ def cmd_validate(args) -> int:
 def cmd_simulate(args) -> int:
     from . import plots
     from .config import load
-    from .metrics import contact_summary, first_peak_to_peak, hand_force_peak, spectrum
+    from .metrics import SUMMARY_UNITS, impact_summary
     from .model import STATE_NAMES
     from .output import provenance, save_figure, write_columns, write_json
     from .simulate import simulate
@@ -59,21 +59,9 @@ def cmd_simulate(args) -> int:
     cfg = load(args.config)
     p = _impact_point(cfg, args)
     imp = simulate(cfg.params, p, cfg.spec, cfg.settings)
-    pk = first_peak_to_peak(imp.t, imp.alpha, cfg.settings.window)
-    sp = spectrum(imp.t, imp.alpha)
-    contact = contact_summary(imp)
-    summary = {
-        "p": p,
-        "peak_to_peak": float(pk.value), "alpha_max": float(pk.max), "alpha_min": float(pk.min),
-        "t_alpha_max": float(pk.t_max), "t_alpha_min": float(pk.t_min),
-        "window": cfg.settings.window,
-        "spectrum_peaks_hz": sp.peaks_hz, "spectrum_highest_peak_hz": sp.highest_peak_hz,
-        "hand_force_peak": hand_force_peak(imp.hand_force),
-        "contact": None if contact is None else contact.__dict__,
-        "units": {"p": "m", "peak_to_peak": "rad/s^2", "t_alpha_max": "s", "hand_force_peak": "N",
-                  "spectrum_peaks_hz": "Hz", "contact_time": "s", "rebound_speed": "m/s"},
-        "provenance": provenance(cfg, design=cfg.params.as_dict()),
-    }
+    summary = {**impact_summary(imp), "units": SUMMARY_UNITS,
+               "provenance": provenance(cfg, design=cfg.params.as_dict())}
+    contact = summary["contact"]
     out = _out_dir(args, cfg, "simulate")
     table = {"t": imp.t, **{n: imp.states[:, i] for i, n in enumerate(STATE_NAMES)},
              "alpha": imp.alpha, "contact_force": imp.contact_force, "hand_force": imp.hand_force,
@@ -82,13 +70,14 @@ def cmd_simulate(args) -> int:
     save_figure(plots.impact_figure(imp), out / "impact.png")
     write_json(out / "summary.json", summary)
     print(f"impact at p = {p:+.4f} m ({cfg.spec.formulation}, {cfg.spec.contact} contact)")
-    print(f"  first peak-to-peak of alpha over {cfg.settings.window * 1e3:g} ms: {float(pk.value):,.1f} rad/s^2")
-    print(f"  spectrum peaks: {', '.join(f'{f:.0f}' for f in sp.peaks_hz)} Hz "
-          f"(highest {sp.highest_peak_hz:.0f} Hz)")
+    print(f"  first peak-to-peak of alpha over {cfg.settings.window * 1e3:g} ms: "
+          f"{summary['peak_to_peak']:,.1f} rad/s^2")
+    print(f"  spectrum peaks: {', '.join(f'{f:.0f}' for f in summary['spectrum_peaks_hz'])} Hz "
+          f"(highest {summary['spectrum_highest_peak_hz']:.0f} Hz)")
     print(f"  peak hand force: {summary['hand_force_peak']:.2f} N")
     if contact is not None:
-        print(f"  contact time {contact.contact_time * 1e3:.3f} ms, rebound speed {contact.rebound_speed:.2f} m/s, "
-              f"e_A = {contact.e_apparent:.3f}")
+        print(f"  contact time {contact['contact_time'] * 1e3:.3f} ms, rebound speed "
+              f"{contact['rebound_speed']:.2f} m/s, e_A = {contact['e_apparent']:.3f}")
     print(f"wrote {out}/timeseries.csv, summary.json, impact.png")
     return EXIT_OK
 

@@ -246,3 +246,27 @@ def contact_summary(impact) -> ContactSummary | None:
         contacts=contact_phases(impact.delta1),
         peak_contact_force=float(np.max(impact.contact_force)),
     )
+
+
+#: Units of the keys of :func:`impact_summary`.
+SUMMARY_UNITS = {"p": "m", "peak_to_peak": "rad/s^2", "alpha_max": "rad/s^2", "alpha_min": "rad/s^2",
+                 "t_alpha_max": "s", "t_alpha_min": "s", "window": "s", "spectrum_peaks_hz": "Hz",
+                 "spectrum_highest_peak_hz": "Hz", "hand_force_peak": "N", "contact_time": "s",
+                 "rebound_speed": "m/s", "e_apparent": "", "peak_contact_force": "N"}
+
+
+def impact_summary(impact) -> dict:
+    """The numbers of one impact: first peak-to-peak and its extremes, spectrum peaks, peak
+    hand force and, for unilateral contact, the contact (units in :data:`SUMMARY_UNITS`)."""
+    window = impact.settings.window
+    pk = first_peak_to_peak(impact.t, impact.alpha, window)
+    sp = spectrum(impact.t, impact.alpha)
+    contact = contact_summary(impact)
+    return {
+        "p": impact.p,
+        "peak_to_peak": float(pk.value), "alpha_max": float(pk.max), "alpha_min": float(pk.min),
+        "t_alpha_max": float(pk.t_max), "t_alpha_min": float(pk.t_min), "window": window,
+        "spectrum_peaks_hz": sp.peaks_hz.tolist(), "spectrum_highest_peak_hz": sp.highest_peak_hz,
+        "hand_force_peak": hand_force_peak(impact.hand_force),
+        "contact": None if contact is None else dict(contact.__dict__),
+    }
