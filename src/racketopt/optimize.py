@@ -124,6 +124,9 @@ class _Problem:
     scale: float
     points: np.ndarray
     constraint_rows: list[tuple[str, slice, float | None, float | None]]
+    p_names: list[str]
+    p_values: np.ndarray
+    objective_unit_scale: float
 
 
 def _settings_for_nlp(cfg: Config) -> SimSettings:
@@ -155,7 +158,19 @@ def build_problem(cfg: Config, scale: float) -> _Problem:
     nT = t.size
 
     z = ca.MX.sym("z", nv)
-    theta_list = [ca.MX(v) for v in cfg.params.as_list()]
+    # NLP parameters: the fixed model parameters and the constraint bounds, so that IPOPT's
+    # parameter multipliers give how the optimum's objective moves with each (envelope theorem)
+    fixed = ca.MX.sym("theta_fixed", len(PARAM_NAMES))
+    p_syms, p_names, p_values = [fixed], list(PARAM_NAMES), list(cfg.params.as_list())
+
+    def knob(name, value):
+        sym = ca.MX.sym(name)
+        p_syms.append(sym)
+        p_names.append(name)
+        p_values.append(float(value))
+        return sym
+
+    theta_list = [fixed[i] for i in range(len(PARAM_NAMES))]
     for i, n in enumerate(names):
         theta_list[PARAM_NAMES.index(n)] = lower[i] + (upper[i] - lower[i]) * z[i]
     theta = ca.vertcat(*theta_list)
@@ -208,24 +223,32 @@ def build_problem(cfg: Config, scale: float) -> _Problem:
 
     c = d.constraints
     if c.total_mass is not None:
-        add("total_mass", theta[PARAM_NAMES.index("m2")] + theta[PARAM_NAMES.index("m3")] - c.total_mass,
+        mass = knob("total_mass", c.total_mass)
+        add("total_mass", theta[PARAM_NAMES.index("m2")] + theta[PARAM_NAMES.index("m3")] - mass,
             0.0, 0.0, c.total_mass, c.total_mass)
     if c.frequencies:
         freqs = natural_frequencies_expr(theta, reference_point(cfg), spec.torque_sign)
         for mode, lo, hi in c.frequencies:
-            add(f"frequency_mode_{mode}", freqs[mode - 1],
-                -ca.inf if lo is None else lo, ca.inf if hi is None else hi, lo, hi)
+            if lo is not None:
+                add(f"frequency_mode_{mode}_min", freqs[mode - 1] - knob(f"frequency_mode_{mode}_min", lo),
+                    0.0, ca.inf, lo, None)
+            if hi is not None:
+                add(f"frequency_mode_{mode}_max", knob(f"frequency_mode_{mode}_max", hi) - freqs[mode - 1],
+                    0.0, ca.inf, None, hi)
     if need_states:
         Y, O = res[1], res[2]
         v1_end = ca.vertcat(*[Y[N_STATES * j + STATE_NAMES.index("v1"), -1] for j in range(n_obj)])
         if c.rebound_speed_min is not None:
-            add("rebound_speed", -v1_end, c.rebound_speed_min, ca.inf, c.rebound_speed_min, None)
+            add("rebound_speed", -v1_end - knob("rebound_speed_min", c.rebound_speed_min), 0.0, ca.inf,
+                c.rebound_speed_min, None)
         if c.e_apparent_min is not None:
-            add("e_apparent", -v1_end / theta[PARAM_NAMES.index("v0")], c.e_apparent_min, ca.inf,
-                c.e_apparent_min, None)
+            add("e_apparent", -v1_end / theta[PARAM_NAMES.index("v0")] - knob("e_apparent_min", c.e_apparent_min),
+                0.0, ca.inf, c.e_apparent_min, None)
         if c.hand_force_max is not None:
             hand = ca.vertcat(*[O[len(OUTPUT_NAMES) * j + OUTPUT_NAMES.index("hand_force"), :] for j in range(n_obj)])
-            add("hand_force", hand / c.hand_force_max, -1.0, 1.0, None, c.hand_force_max)
+            cap = knob("hand_force_max", c.hand_force_max)
+            add("hand_force", ca.vertcat(hand - cap, -hand - cap) / c.hand_force_max, -ca.inf, 0.0,
+                None, c.hand_force_max)
 
     x = ca.vertcat(z, *slacks)
     n_slack = int(x.numel()) - nv
@@ -239,13 +262,15 @@ def build_problem(cfg: Config, scale: float) -> _Problem:
         "ipopt.mu_strategy": "adaptive",
         "show_eval_warnings": False,  # failed integrations at trial points: IPOPT backs off
     }
-    solver = ca.nlpsol("design", "ipopt", {"x": x, "f": f, "g": ca.vertcat(*g)}, opts)
-    init = ca.Function("init", [z], [ca.vertcat(*[ca.mmax(A_obj[j, :]) for j in range(n_obj)]),
-                                     ca.vertcat(*[ca.mmin(A_obj[j, :]) for j in range(n_obj)])])
+    P = ca.vertcat(*p_syms)
+    solver = ca.nlpsol("design", "ipopt", {"x": x, "p": P, "f": f, "g": ca.vertcat(*g)}, opts)
+    init = ca.Function("init", [z, P], [ca.vertcat(*[ca.mmax(A_obj[j, :]) for j in range(n_obj)]),
+                                        ca.vertcat(*[ca.mmin(A_obj[j, :]) for j in range(n_obj)])])
     lbx = np.r_[np.zeros(nv), -np.inf * np.ones(n_slack)]
     ubx = np.r_[np.ones(nv), np.inf * np.ones(n_slack)]
+    in_rad = not (o.name == "place_sweet_spot" and o.keep == "baseline")
     return _Problem(cfg, names, lower, upper, solver, lbx, ubx, np.array(lbg), np.array(ubg), n_slack,
-                    init, scale, points, rows)
+                    init, scale, points, rows, p_names, np.array(p_values), scale if in_rad else 1.0)
 
 
 # --------------------------------------------------------------------------- solving
@@ -290,6 +315,8 @@ class SolveResult:
     iterations: int
     nlp_objective: float
     multipliers: dict = field(default_factory=dict)
+    envelope: dict = field(default_factory=dict)
+    problem: _Problem | None = field(default=None, repr=False)
 
     def as_dict(self) -> dict:
         """The ``result.json`` content (without provenance)."""
@@ -324,6 +351,10 @@ class SolveResult:
                            "width_optimum": self.optimum_verified.sweet_spot.width,
                            "units": {"sweet_spot": "m", "width_level": "rad/s^2", "width": "m"}},
             "constraints": self.optimum_verified.constraints,
+            "objective_sensitivity": {
+                "meaning": "change of the optimal objective per unit increase of a fixed parameter or "
+                           "bound, from IPOPT's parameter multipliers (envelope theorem)",
+                "per_unit": self.envelope},
             "solver": {"iterations": self.iterations, "starts": len(self.starts), "wall_time_s": self.wall_time_s,
                        "hessian": d.solver.hessian, "tol": d.solver.tol, "samples": d.solver.samples,
                        "per_start": [s.__dict__ for s in self.starts]},
@@ -427,6 +458,48 @@ def verify(cfg: Config, params: Params, level: float | None = None) -> Verified:
     return Verified(objective, [float(x) for x in pp], curve, constraints, feasible)
 
 
+def run_start(problem: _Problem, z0, p_values=None, index: int = 0):
+    """One IPOPT run of a built problem from scaled start ``z0``.
+
+    Parameters
+    ----------
+    problem : _Problem
+    z0 : array_like
+        Start of the design variables, scaled to [0, 1].
+    p_values : array_like, optional
+        NLP parameters (fixed model parameters and bounds, in ``problem.p_names`` order);
+        default the config's.
+    index : int
+        Start number (for the record).
+
+    Returns
+    -------
+    (StartOutcome, dict or None)
+        The outcome, and the multipliers ``{"g": lam_g, "p": lam_p}`` when IPOPT returned.
+    """
+    p_values = problem.p_values if p_values is None else np.asarray(p_values, dtype=float)
+    z0 = np.asarray(z0, dtype=float)
+    u0, l0 = (np.asarray(a).ravel() for a in evaluate(problem.init_slacks, z0, p_values))
+    x0 = [*z0, *u0, *l0]
+    if problem.n_slack > 2 * u0.size:
+        x0.append(float(np.max(u0 - l0)))
+    lam = None
+    try:
+        sol = problem.nlp_solver(x0=x0, p=p_values, lbx=problem.lbx, ubx=problem.ubx, lbg=problem.lbg,
+                                 ubg=problem.ubg)
+        stats = problem.nlp_solver.stats()
+        success, status = bool(stats["success"]), str(stats["return_status"])
+        iters = int(stats.get("iter_count", 0))
+        x = np.array(sol["x"]).ravel()
+        fval = float(sol["f"])
+        lam = {"g": np.array(sol["lam_g"]).ravel(), "p": np.array(sol["lam_p"]).ravel()}
+    except RuntimeError as exc:  # the integrator failed inside IPOPT
+        success, status, iters, x, fval = False, f"error: {exc}".splitlines()[0], 0, z0, np.inf
+    z = np.clip(x[: len(problem.names)], 0, 1)
+    design = {n: float(v) for n, v in zip(problem.names, problem.lower + (problem.upper - problem.lower) * z)}
+    return StartOutcome(index, list(map(float, z0)), success, status, fval, iters, design), lam
+
+
 def solve(cfg: Config, log=print) -> SolveResult:
     """Solve a config's design problem with multi-start IPOPT and verify the optimum.
 
@@ -448,32 +521,16 @@ def solve(cfg: Config, log=print) -> SolveResult:
     t0 = time.perf_counter()
     scale = _baseline_scale(cfg)
     problem = build_problem(cfg, scale)
-    nv = len(problem.names)
     starts = starting_points(cfg)
     outcomes: list[StartOutcome] = []
     best = None
     for i, z0 in enumerate(starts):
-        u0, l0 = (np.asarray(a).ravel() for a in evaluate(problem.init_slacks, z0))
-        x0 = [*z0, *u0, *l0]
-        if problem.n_slack > 2 * u0.size:
-            x0.append(float(np.max(u0 - l0)))
-        try:
-            sol = problem.nlp_solver(x0=x0, lbx=problem.lbx, ubx=problem.ubx, lbg=problem.lbg, ubg=problem.ubg)
-            stats = problem.nlp_solver.stats()
-            success, status = bool(stats["success"]), str(stats["return_status"])
-            iters = int(stats.get("iter_count", 0))
-            x = np.array(sol["x"]).ravel()
-            fval = float(sol["f"])
-            lam_g = np.array(sol["lam_g"]).ravel()
-        except RuntimeError as exc:  # the integrator failed inside IPOPT
-            success, status, iters, x, fval, lam_g = False, f"error: {exc}".splitlines()[0], 0, np.r_[z0], np.inf, None
-        z = np.clip(x[:nv], 0, 1)
-        design = dict(zip(problem.names, problem.lower + (problem.upper - problem.lower) * z))
-        outcomes.append(StartOutcome(i, list(map(float, z0)), success, status, fval, iters,
-                                     {k: float(v) for k, v in design.items()}))
-        log(f"  start {i + 1}/{len(starts)}: {status}, objective {fval:.6g}, {iters} iterations")
-        if success and (best is None or fval < best[0]):
-            best = (fval, outcomes[-1].design, lam_g)
+        outcome, lam = run_start(problem, z0, index=i)
+        outcomes.append(outcome)
+        log(f"  start {i + 1}/{len(starts)}: {outcome.return_status}, objective {outcome.objective:.6g}, "
+            f"{outcome.iterations} iterations")
+        if outcome.success and (best is None or outcome.objective < best[0]):
+            best = (outcome.objective, outcome.design, lam)
     baseline_verified = verify(cfg, cfg.params)
     iterations = sum(o.iterations for o in outcomes)
     if best is None:
@@ -484,22 +541,23 @@ def solve(cfg: Config, log=print) -> SolveResult:
         optimum_verified = verify(cfg, optimum, baseline_verified.sweet_spot.level)
         message = "IPOPT did not succeed from any start: " + "; ".join(sorted({o.return_status for o in outcomes}))
         return SolveResult("failed", message, cfg, cfg.params, optimum, baseline_verified, optimum_verified,
-                           outcomes, time.perf_counter() - t0, iterations, pick.objective)
-    fval, design, lam_g = best
+                           outcomes, time.perf_counter() - t0, iterations, pick.objective, problem=problem)
+    fval, design, lam = best
     optimum = cfg.params.replace(**design)
     optimum_verified = verify(cfg, optimum, baseline_verified.sweet_spot.level)
-    multipliers = {}
-    if lam_g is not None:
-        for name, rows, _lo, _hi in problem.constraint_rows:
-            if not name.startswith("epigraph"):
-                multipliers[name] = lam_g[rows].tolist()
+    multipliers = {name: lam["g"][rows].tolist() for name, rows, _lo, _hi in problem.constraint_rows
+                   if not name.startswith("epigraph")}
+    # envelope theorem: d(optimal objective)/d(fixed parameter or bound) = -lam_p (NLP units)
+    fixed = {n for n in problem.p_names} - set(problem.names)
+    envelope = {n: float(-problem.objective_unit_scale * lp) for n, lp in zip(problem.p_names, lam["p"])
+                if n in fixed}
     if optimum_verified.feasible:
         status, message = "optimal", "IPOPT succeeded and the verified optimum holds every constraint"
     else:
         bad = [c["name"] for c in optimum_verified.constraints if not c["holds"]]
         status, message = "failed", "IPOPT succeeded but the verified optimum violates: " + ", ".join(bad)
     return SolveResult(status, message, cfg, cfg.params, optimum, baseline_verified, optimum_verified, outcomes,
-                       time.perf_counter() - t0, iterations, fval, multipliers)
+                       time.perf_counter() - t0, iterations, fval, multipliers, envelope, problem)
 
 
 # --------------------------------------------------------------------------- output
