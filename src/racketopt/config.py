@@ -132,6 +132,29 @@ class SweepSettings:
 
 
 @dataclass(frozen=True)
+class ReportSettings:
+    """What the sensitivity report looks at.
+
+    Attributes
+    ----------
+    points : tuple of float or None
+        Impact points [m] for peak-to-peak sensitivities (None: the objective's points or
+        ``simulation.p``).
+    impact_mean, impact_std : float or None
+        Normal distribution of the impact point [m] for the robust view, truncated to the
+        rod (None: mean at p* or the zone centre or ``simulation.p``, spread 0.03 m).
+    parametric : tuple of str or None
+        Fixed parameters or bounds whose effect on a solved optimum is found by re-solving
+        (None: ``v0``, ``c`` and the bounds of the design's constraints).
+    """
+
+    points: tuple[float, ...] | None = None
+    impact_mean: float | None = None
+    impact_std: float = 0.03
+    parametric: tuple[str, ...] | None = None
+
+
+@dataclass(frozen=True)
 class Variable:
     """A design variable: a model parameter with bounds [its unit] and an optional start."""
 
@@ -262,6 +285,7 @@ class Config:
         Impact point of ``simulate`` and ``modes`` [m].
     sweep : SweepSettings
     design : Design or None
+    report : ReportSettings
     contact_smoothing : float
         Softplus width [m] of unilateral contact inside the optimisation.
     raw : dict
@@ -276,6 +300,7 @@ class Config:
     p: float
     sweep: SweepSettings
     design: Design | None
+    report: ReportSettings
     contact_smoothing: float
     raw: dict = field(repr=False, compare=False)
 
@@ -346,7 +371,7 @@ def _choice(tree: _Tree, key: str, value: Any, choices) -> str:
 
 
 def _check_top(tree: _Tree):
-    allowed = ("name", "description", "model", "simulation", "sweep", "design")
+    allowed = ("name", "description", "model", "simulation", "sweep", "design", "report")
     for k in tree.data:
         if k not in allowed:
             raise tree.error(k, f"unknown section (allowed: {', '.join(allowed)})")
@@ -602,18 +627,60 @@ def _parse_solver(tree: _Tree, d: dict) -> SolverSettings:
     )
 
 
+def bound_names(constraints: Constraints) -> list[str]:
+    """Names of the constraint bounds a design problem exposes as NLP parameters."""
+    names = ["total_mass"] if constraints.total_mass is not None else []
+    for mode, lo, hi in constraints.frequencies:
+        names += [f"frequency_mode_{mode}_min"] * (lo is not None) + [f"frequency_mode_{mode}_max"] * (hi is not None)
+    names += ["rebound_speed_min"] * (constraints.rebound_speed_min is not None)
+    names += ["e_apparent_min"] * (constraints.e_apparent_min is not None)
+    names += ["hand_force_max"] * (constraints.hand_force_max is not None)
+    return names
+
+
+def _parse_report(tree: _Tree, params: Params, design: Design | None) -> ReportSettings:
+    r = _section(tree, tree.data, "report", ("points", "impact_distribution", "parametric"))
+    points = None
+    if "points" in r:
+        if not isinstance(r["points"], list) or not r["points"]:
+            raise tree.error("report.points", "give a list of impact points in m")
+        points = tuple(_impact_point(tree, f"report.points[{i}]", v, params) for i, v in enumerate(r["points"]))
+    mean, std = None, 0.03
+    if "impact_distribution" in r:
+        dist = _section(tree, r, "report.impact_distribution", ("mean", "std"))
+        if "mean" in dist:
+            mean = _impact_point(tree, "report.impact_distribution.mean", dist["mean"], params)
+        std = _number(tree, "report.impact_distribution.std", dist.get("std", 0.03), positive=True)
+    parametric = None
+    if "parametric" in r:
+        names = r["parametric"]
+        if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+            raise tree.error("report.parametric", "give a list of parameter or bound names")
+        if design is None:
+            raise tree.error("report.parametric", "needs a design section (it re-solves the design problem)")
+        allowed = [n for n in PARAM_NAMES if n not in {v.name for v in design.variables}]
+        allowed += bound_names(design.constraints)
+        for i, n in enumerate(names):
+            if n not in allowed:
+                raise tree.error(f"report.parametric[{i}]", f"{n!r} is not a fixed parameter or bound of this "
+                                 f"problem (allowed: {', '.join(allowed)})")
+        parametric = tuple(names)
+    return ReportSettings(points, mean, std, parametric)
+
+
 def _parse(tree: _Tree, name: str | None) -> Config:
     _check_top(tree)
     spec, smoothing, params = _parse_model(tree)
     settings, p = _parse_simulation(tree, params)
     sweep = _parse_sweep(tree, params)
     design = _parse_design(tree, spec, params)
+    report = _parse_report(tree, params, design)
     raw_name = tree.data.get("name", name)
     if raw_name is not None and not isinstance(raw_name, str):
         raise tree.error("name", "must be text")
     cfg_name = raw_name or "config"
     raw = copy.deepcopy(tree.data)
-    return Config(cfg_name, tree.source, spec, params, settings, p, sweep, design, smoothing, raw)
+    return Config(cfg_name, tree.source, spec, params, settings, p, sweep, design, report, smoothing, raw)
 
 
 def loads(text: str, source: str = "<string>", name: str | None = None) -> Config:
