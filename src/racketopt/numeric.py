@@ -15,6 +15,21 @@ import numpy as np
 _local = threading.local()
 
 
+def _densified(f: ca.Function) -> ca.Function:
+    """``f`` itself if its inputs and outputs are dense, else a wrapper that densifies them.
+
+    The buffer interface reads and writes nonzeros only: a Jacobian with structural zeros
+    would otherwise come back scrambled.
+    """
+    dense = all(f.sparsity_in(i).is_dense() for i in range(f.n_in())) and \
+        all(f.sparsity_out(i).is_dense() for i in range(f.n_out()))
+    if dense:
+        return f
+    args = [ca.MX.sym(f.name_in(i), f.size1_in(i), f.size2_in(i)) for i in range(f.n_in())]
+    outs = f.call([ca.project(a, f.sparsity_in(i)) for i, a in enumerate(args)])
+    return ca.Function(f"{f.name()}_dense", args, [ca.densify(o) for o in outs], f.name_in(), f.name_out())
+
+
 def _buffer(f: ca.Function):
     cache = getattr(_local, "buffers", None)
     if cache is None:
@@ -22,7 +37,7 @@ def _buffer(f: ca.Function):
     key = id(f)
     entry = cache.get(key)
     if entry is None or entry[0] is not f:
-        buf, trigger = f.buffer()
+        buf, trigger = _densified(f).buffer()
         entry = cache[key] = (f, buf, trigger)
     return entry[1], entry[2]
 
@@ -33,7 +48,7 @@ def evaluate(f: ca.Function, *args) -> list[np.ndarray]:
     Parameters
     ----------
     f : casadi.Function
-        A function with dense inputs and outputs.
+        Any function; sparse inputs and outputs are densified.
     *args : array_like
         One value per input, reshaped (column-major) to the input's shape.
 

@@ -343,7 +343,7 @@ class ParametricSensitivity:
     step: float
 
 
-def parametric_sensitivity(result, names, rel_step: float = 0.01) -> list[ParametricSensitivity]:
+def parametric_sensitivity(result, names, rel_step: float = 1e-3) -> list[ParametricSensitivity]:
     """Re-solve a solved design with each of ``names`` nudged by +-``rel_step`` (relative).
 
     Each re-solve is one IPOPT run started from the optimum. Returns the central-difference
