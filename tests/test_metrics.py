@@ -270,3 +270,39 @@ def test_hand_force_peak_and_linear_contact_summary():
             contact = "linear"
 
     assert contact_summary(LinearImpact()) is None
+
+
+def test_a_corner_is_not_smoothed_over():
+    """With unilateral contact alpha has a corner at the release: the true maximum can sit on it.
+
+    The signal is a smooth vibration plus a ramp that stops at t_c (alpha' jumps there), with
+    its maximum exactly at the corner; a parabola across the corner misses it, the one-sided
+    refinement does not.
+    """
+    dt, T, t_c = 1e-5, 0.005, 0.0031234
+    slope = 4e6  # rad/s^3: alpha' jumps by this at the corner
+
+    def g(s):
+        s = np.asarray(s, dtype=float)
+        return np.cos(TWO_PI * 150.0 * (s - t_c)) * 1e3 - slope * np.abs(s - t_c) * (s > t_c) \
+            + slope * (s - t_c) * (s <= t_c) * 0.5
+
+    t = grid(T, dt)
+    truth = float(g(t_c))
+    dense = g(np.linspace(0, T, 2_000_001)).max()
+    assert dense == pytest.approx(truth, abs=1e-6)
+    plain = float(first_peak_to_peak(t, g(t), T).max)
+    cornered = float(first_peak_to_peak(t, g(t), T, corners=t_c).max)
+    assert abs(cornered - truth) < 1e-3 * abs(plain - truth) + 1e-9 * truth
+    assert abs(cornered - truth) <= 1e-6 * truth
+
+
+def test_release_estimates_interpolate_the_first_release():
+    from racketopt.metrics import release_estimates
+
+    t = np.linspace(0.0, 1.0, 11)
+    d1 = np.vstack([np.sin(np.pi * t / 0.45), -t, np.ones_like(t)])
+    d1[0, 0] = 0.0
+    est = release_estimates(t, d1)
+    assert abs(est[0] - 0.45) < 0.02  # linear interpolation between the samples at 0.4 and 0.5
+    assert np.isnan(est[1]) and np.isnan(est[2])  # never pressing / never released

@@ -503,8 +503,8 @@ def test_wide_sweetspot_constraints_hold_independently(shipped):
     speeds = [-simulate(opt, float(p), spec, SimSettings(), t_end=0.005).state("v1")[-1] for p in ZONE]
     assert min(speeds) >= 19.0, speeds
     # the objective: worst peak-to-peak over the zone, re-simulated. The worst point (p = 0.15)
-    # has its alpha maximum exactly at the ball's release, a corner of alpha where the
-    # parabolic refinement errs by ~1e-4 depending on the sample phase (see the xfail below)
+    # has its alpha maximum exactly at the ball's release, a corner of alpha (handled by the
+    # one-sided refinement, checked against dense sampling below)
     worst = peak_to_peak_at(opt, ZONE, spec, SimSettings()).max()
     assert abs(worst - r.optimum_verified.objective) <= 5e-4 * worst
     assert worst < peak_to_peak_at(PAPER, ZONE, spec, SimSettings()).max()
@@ -521,12 +521,6 @@ def test_wide_sweetspot_reported_frequency_is_the_constrained_one(shipped):
     assert c["value"] >= 60.0 * (1 - 1e-6) and c["holds"] and c["active"]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG (accuracy): at p = 0.15 the maximum of alpha sits at the release of the ball (a corner "
-    "of alpha: alpha' jumps with the contact force); metrics' parabolic refinement across it errs "
-    "by ~1e-4 of the peak-to-peak depending on the sample phase (3766.73 verified, 3765.96 at "
-    "dt = 10 us, 3766.44 at dt = 0.1 us), not the documented (omega dt)^4 ~ 3e-7, and can "
-    "over-estimate the true maximum"))
 def test_wide_sweetspot_verified_objective_matches_dense_sampling(shipped):
     r = shipped("wide_sweetspot")
     dense = SimSettings(duration=0.005, samples=50001, window=0.005, rtol=1e-12, atol=1e-14)

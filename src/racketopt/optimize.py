@@ -365,7 +365,7 @@ def _baseline_scale(cfg: Config) -> float:
     settings = _settings_for_nlp(cfg)
     t = settings.grid(settings.window)
     f = impacts_function(_nlp_spec(cfg), float(t[-1]), t.size - 1, settings, objective_points(cfg).size)
-    (alpha,) = evaluate(f, cfg.params.as_list(), objective_points(cfg))
+    alpha = evaluate(f, cfg.params.as_list(), objective_points(cfg))[0]
     value = float(np.max(np.ptp(alpha, axis=1)))
     if not np.isfinite(value) or value <= 0:
         raise SolveError("the baseline design gives no vibration to scale the objective with")

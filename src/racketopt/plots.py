@@ -13,10 +13,10 @@ KRAD = 1e-3  # rad/s^2 -> 10^3 rad/s^2
 
 def impact_figure(impact, title: str | None = None):
     """alpha(t) over the run with the first peak-to-peak window, and the contact and hand forces."""
-    from .metrics import first_peak_to_peak
+    from .metrics import impact_peak_to_peak
 
     w = impact.settings.window
-    pk = first_peak_to_peak(impact.t, impact.alpha, w)
+    pk = impact_peak_to_peak(impact)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
     t_ms = impact.t * 1e3
     ax1.plot(t_ms, impact.alpha * KRAD, color="C0", lw=1.2, label="angular acceleration α")

@@ -125,7 +125,8 @@ def _stacked_function(spec: ModelSpec, t_end: float, n_intervals: int, settings:
 
     ``f(theta[11], ps[1 x n]) -> alpha[n x nT]`` and, ``with_states``, also
     ``Y[8n x nT]`` (point j in rows 8j..8j+7) and ``O[7n x nT]`` (outputs of point j in
-    rows 7j..7j+6, order of :data:`racketopt.model.OUTPUT_NAMES`).
+    rows 7j..7j+6, order of :data:`racketopt.model.OUTPUT_NAMES`); without states but with
+    unilateral contact also ``delta1[n x nT]`` (where alpha has its corner).
     """
     model = get_model(spec)
     grid = np.linspace(0.0, t_end, n_intervals + 1)
@@ -141,6 +142,8 @@ def _stacked_function(spec: ModelSpec, t_end: float, n_intervals: int, settings:
     per_time = [outs[0].T]
     if with_states:
         per_time.append(ca.vec(ca.vertcat(*outs)))
+    elif spec.contact == "unilateral":
+        per_time.append(outs[OUTPUT_NAMES.index("delta1")].T)
     column = ca.Function("column", [ca.vec(Ys), th_s, ps_s], per_time)
 
     theta = ca.MX.sym("theta", N_PARAMS)
@@ -150,7 +153,8 @@ def _stacked_function(spec: ModelSpec, t_end: float, n_intervals: int, settings:
     if with_states:
         return ca.Function("impacts", [theta, ps], [res[0], X, res[1]],
                            ["theta", "ps"], ["alpha", "Y", "O"])
-    return ca.Function("impacts", [theta, ps], [res[0]], ["theta", "ps"], ["alpha"])
+    names = ["alpha", "delta1"][: len(res)]
+    return ca.Function("impacts", [theta, ps], res, ["theta", "ps"], names)
 
 
 def _chunks(n_points: int, threads: int) -> tuple[int, int]:
@@ -185,7 +189,7 @@ def impacts_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: 
     res = f.map(count, "thread", count).call([theta, ps_padded])
     nT = n_intervals + 1
     offsets = list(range(0, count * nT + 1, nT))
-    rows_per_point = [1, N_STATES, len(OUTPUT_NAMES)][: len(res)]
+    rows_per_point = [{"alpha": 1, "delta1": 1, "Y": N_STATES, "O": len(OUTPUT_NAMES)}[n] for n in f.name_out()]
     outs = [ca.vertcat(*ca.horzsplit(r, offsets))[: n_points * k, :] for r, k in zip(res, rows_per_point)]
     return ca.Function("impacts", [theta, ps], outs, ["theta", "ps"], f.name_out())
 
@@ -193,7 +197,25 @@ def impacts_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: 
 def alpha_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: SimSettings,
                    n_points: int) -> ca.Function:
     """``alpha(theta[11], ps[1 x n]) -> [n x nT]``: angular acceleration at the output times."""
-    return impacts_function(spec, t_end, n_intervals, settings, n_points, False)
+    f = impacts_function(spec, t_end, n_intervals, settings, n_points, False)
+    if f.n_out() == 1:
+        return f
+    theta, ps = ca.MX.sym("theta", N_PARAMS), ca.MX.sym("ps", 1, n_points)
+    return ca.Function("alpha", [theta, ps], [f(theta, ps)[0]], ["theta", "ps"], ["alpha"])
+
+
+def impact_samples(params: Params, ps, spec: ModelSpec = ModelSpec(), settings: SimSettings = SimSettings(),
+                   t_end: float | None = None):
+    """Like :func:`alpha_samples`, plus the compression d1 [m] (n, nT) with unilateral contact (else None)."""
+    ps = np.atleast_1d(np.asarray(ps, dtype=float)).ravel()
+    if ps.size == 0:
+        raise ValueError("no impact points given")
+    for p in ps:
+        params.check_impact_point(p)
+    t = settings.grid(settings.window if t_end is None else t_end)
+    f = impacts_function(spec, float(t[-1]), t.size - 1, settings, ps.size, False)
+    out = evaluate(f, params.as_list(), ps)
+    return t, out[0], (out[1] if len(out) > 1 else None)
 
 
 def alpha_samples(params: Params, ps, spec: ModelSpec = ModelSpec(), settings: SimSettings = SimSettings(),
@@ -216,14 +238,7 @@ def alpha_samples(params: Params, ps, spec: ModelSpec = ModelSpec(), settings: S
     alpha : ndarray (n, nT)
         Angular acceleration [rad/s^2] per impact point.
     """
-    ps = np.atleast_1d(np.asarray(ps, dtype=float)).ravel()
-    if ps.size == 0:
-        raise ValueError("no impact points given")
-    for p in ps:
-        params.check_impact_point(p)
-    t = settings.grid(settings.window if t_end is None else t_end)
-    f = alpha_function(spec, float(t[-1]), t.size - 1, settings, ps.size)
-    (alpha,) = evaluate(f, params.as_list(), ps)
+    t, alpha, _ = impact_samples(params, ps, spec, settings, t_end)
     return t, alpha
 
 
