@@ -135,3 +135,13 @@ def test_active_bound_multiplier_matches_re_solves():
     for ps in (mass, floor):
         assert ps.envelope == pytest.approx(ps.objective, rel=0.05), ps
     assert set(mass.design) == {v.name for v in cfg.design.variables}
+
+
+def test_unilateral_design_sensitivities_match_finite_differences():
+    cfg = ro.load_config("configs/min_peak.yaml")
+    local = local_sensitivities(cfg)
+    s = local.get("peak_to_peak@+0.000")
+    for name in ("k1", "k2", "I"):
+        fd = _central(lambda q: ro.peak_to_peak_at(q, [0.0], cfg.spec, cfg.settings)[0], cfg.params, name, 1e-3)
+        assert s.derivative[name] == pytest.approx(fd, rel=5e-3), name
+    assert {"rebound_speed", "e_apparent", "sweet_spot", "width"} <= {x.quantity for x in local.items}

@@ -688,6 +688,17 @@ def loads(text: str, source: str = "<string>", name: str | None = None) -> Confi
     return _parse(_load_tree(text, source), name)
 
 
+def read_text(path: str | Path) -> str:
+    """The text of an input file; a missing or unreadable file is a :class:`ConfigError`."""
+    path = Path(path)
+    try:
+        return path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError(str(path), None, "", "no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(str(path), None, "", f"cannot read: {exc}") from None
+
+
 def load(path: str | Path) -> Config:
     """Load and validate a config file.
 
@@ -697,16 +708,32 @@ def load(path: str | Path) -> Config:
         On any problem, with file, line and key.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(str(path), None, "", "no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(str(path), None, "", f"cannot read: {exc}") from None
-    return loads(text, str(path), path.stem)
+    return loads(read_text(path), str(path), path.stem)
+
+
+def _plain_data(obj, key: str, source: str):
+    """A copy of script data as YAML would give it: dicts, lists, text, numbers, booleans, None."""
+    if isinstance(obj, dict):
+        out = {}
+        for k, v in obj.items():
+            if not isinstance(k, str):
+                raise ConfigError(source, None, key or "(top)", f"keys must be names, got {k!r}")
+            out[k] = _plain_data(v, f"{key}.{k}" if key else k, source)
+        return out
+    if isinstance(obj, (list, tuple)):
+        return [_plain_data(v, f"{key}[{i}]", source) for i, v in enumerate(obj)]
+    if hasattr(obj, "tolist") and not isinstance(obj, (str, bytes)):  # numpy scalars and arrays
+        return _plain_data(obj.tolist(), key, source)
+    if obj is None or isinstance(obj, (str, bool, int, float)):
+        return obj
+    raise ConfigError(source, None, key, f"{type(obj).__name__} is not plain data (text, number, list, mapping)")
 
 
 def from_dict(data: dict, source: str = "<dict>", name: str | None = None) -> Config:
-    """Build a config from plain data (as a script would); validated like a file."""
-    text = yaml.safe_dump(data, sort_keys=False)
-    return loads(text, source, name or data.get("name"))
+    """Build a config from plain data (as a script would); validated like a file.
+
+    The data are checked directly, without a round trip through YAML text.
+    """
+    if not isinstance(data, dict):
+        raise ConfigError(source, None, "", "a config must be a mapping of sections (model, simulation, ...)")
+    return _parse(_Tree(_plain_data(data, "", source), {}, source), name or data.get("name"))

@@ -138,7 +138,7 @@ def _branch(spec: ModelSpec, settings: SimSettings, params: Params, p: float, km
     f = impacts_function(spec, float(t[-1]), t.size - 1, settings, 1, False)
     theta = ca.MX.sym("theta", len(PARAM_NAMES))
     ps = ca.MX.sym("p")
-    a = f(theta, ps)
+    a = f.call([theta, ps])[0]  # alpha (unilateral contact also returns the compression)
     last = t.size - 1
     v = _vertex(a[0, :], kmax, last) - _vertex(a[0, :], kmin, last)
     vp = ca.jacobian(v, ps)
