@@ -133,7 +133,13 @@ def cmd_solve(args) -> int:
     cfg = load(args.config)
     if cfg.design is None:
         raise BadInput(f"{cfg.source}: design: a solve needs a design section (variables, objective)")
-    result = solve_and_write(cfg, _out_dir(args, cfg))
+    out = _out_dir(args, cfg)
+    result = solve_and_write(cfg, out)
+    if args.report:
+        from .report import write_report
+
+        write_report(cfg, out, result=result)
+        print(f"wrote {out}/report.html, report.md, sensitivity.csv")
     return EXIT_OK if result.status == "optimal" else EXIT_SOLVER
 
 
@@ -142,6 +148,24 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message):
         self.exit(EXIT_BAD_INPUT, f"racketopt: error: {message} (see racketopt --help)\n")
+
+
+def cmd_batch(args) -> int:
+    from .batch import batch_command
+
+    return batch_command(args)
+
+
+def cmd_fit(args) -> int:
+    from .calibrate import fit_command
+
+    return fit_command(args)
+
+
+def cmd_report(args) -> int:
+    from .report import report_command
+
+    return report_command(args)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -172,7 +196,26 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("solve", help="solve the config's design problem")
     p.add_argument("config")
     p.add_argument("--out", help="output folder (default results/<name>)")
+    p.add_argument("--report", action="store_true", help="also write the sensitivity report")
     p.set_defaults(func=cmd_solve)
+
+    p = sub.add_parser("report", help="sensitivity report of a solved design (DIR) or any design (CONFIG)")
+    p.add_argument("target", help="a solve's output folder, or a config file")
+    p.add_argument("--out", help="output folder (default: DIR itself, or results/<name>/report)")
+    p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("batch", help="a scripted study of many runs")
+    p.add_argument("study", help="study file (YAML)")
+    p.add_argument("--workers", type=int, help="worker processes (default: the number of cores)")
+    p.add_argument("--resume", action="store_true", help="skip the cases already finished")
+    p.add_argument("--scheduler", help="address of a Dask scheduler (needs the dask extra)")
+    p.add_argument("--out", help="output folder (default results/<study name>)")
+    p.set_defaults(func=cmd_batch)
+
+    p = sub.add_parser("fit", help="calibrate model parameters to measurements")
+    p.add_argument("measurements", help="measurement file (YAML)")
+    p.add_argument("--out", help="output folder (default results/<name>/fit)")
+    p.set_defaults(func=cmd_fit)
 
     p = sub.add_parser("reproduce", help="the paper's Figures 5-7 and its claims, checked")
     p.add_argument("--out", help="output folder (default results/reproduce)")
