@@ -87,6 +87,11 @@ def write_text(path, text: str) -> Path:
     return _atomic_write_bytes(Path(path), text.encode())
 
 
+def write_bytes(path, data: bytes) -> Path:
+    """Write bytes (e.g. a rendered PNG) atomically."""
+    return _atomic_write_bytes(Path(path), data)
+
+
 def save_figure(fig, path, dpi: int = 130) -> Path:
     """Save a matplotlib figure as PNG atomically and close it."""
     import matplotlib.pyplot as plt

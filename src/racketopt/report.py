@@ -1278,7 +1278,7 @@ def write_report(cfg: Config, out_dir, result=None, stored: dict | None = None, 
     Path
         The report.html written.
     """
-    from .output import _atomic_write_bytes, write_csv, write_text
+    from .output import write_bytes, write_csv, write_text
     from .sensitivity import ROW_COLUMNS
 
     out = Path(out_dir)
@@ -1288,7 +1288,7 @@ def write_report(cfg: Config, out_dir, result=None, stored: dict | None = None, 
     rep = build_report(a)
     md, page = rep.markdown(), rep.html()  # everything in memory before the first file is written
     for name, png in rep.figures.items():
-        _atomic_write_bytes(out / name, png)
+        write_bytes(out / name, png)
     write_csv(out / "sensitivity.csv", ("design", *ROW_COLUMNS), rep.csv_rows)
     write_text(out / "report.md", md)
     return write_text(out / "report.html", page)
