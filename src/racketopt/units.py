@@ -90,7 +90,14 @@ LABELS: dict[str, str] = {
 
 
 def unit_of(name: str) -> str:
-    """The SI unit of a named quantity or parameter ("" when dimensionless or unknown)."""
+    """The unit of a named quantity, parameter or design variable ("" when dimensionless or unknown).
+
+    Lead masses (``lead_g.<position>``) are in g and the string tension in lb: the bench's units.
+    """
+    if name.startswith("lead_g."):
+        return "g"
+    if name == "string_tension_lb":
+        return "lb"
     for table in (PARAMETERS, SUMMARY, STUDY_OUTPUTS, OUTPUTS, STATES, MEASUREMENTS):
         if name in table:
             return table[name]

@@ -50,6 +50,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("racketopt: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader went away (``racketopt spec ... | head``): nothing to tell it
+        sys.stdout = open(os.devnull, "w")  # no second error when Python flushes stdout at exit
+        return EXIT_OK
     except Exception as exc:  # anything unexpected: one line, the traceback on request
         if os.environ.get("RACKETOPT_DEBUG"):
             raise

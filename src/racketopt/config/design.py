@@ -118,6 +118,11 @@ class Constraints:
         Largest allowed peak hand force [N].
     sweet_spot_windows : tuple of SpotWindow
         Sweet spots that must lie in windows of impact points.
+    spec : tuple
+        ``(quantity, min, max)`` bounds on spec-sheet quantities in their bench units
+        (:data:`racketopt.config.spec_quantities.SPEC_QUANTITIES`); a target is min = max.
+    lead_total_max_g : float or None
+        Most lead [g] over all positions together.
     """
 
     total_mass: float | None = None
@@ -126,6 +131,8 @@ class Constraints:
     e_apparent_min: float | None = None
     hand_force_max: float | None = None
     sweet_spot_windows: tuple[SpotWindow, ...] = ()
+    spec: tuple[tuple[str, float | None, float | None], ...] = ()
+    lead_total_max_g: float | None = None
 
 
 @dataclass(frozen=True)
@@ -161,13 +168,39 @@ class SolverSettings:
 
 
 @dataclass(frozen=True)
+class RecipeSettings:
+    """How a customisation result is rounded for the bench.
+
+    Attributes
+    ----------
+    resolution_g : float
+        Lead masses are rounded to multiples of this [g].
+    tension_resolution_lb : float
+        The tension is rounded to multiples of this [lb].
+    """
+
+    resolution_g: float = 0.5
+    tension_resolution_lb: float = 0.5
+
+
+@dataclass(frozen=True)
 class Design:
-    """A design problem: variables, objective, constraints, solver."""
+    """A design problem: variables, objective, constraints, solver, recipe rounding.
+
+    Variables are model parameters, lead masses ``lead_g.<position>`` [g] and the string
+    tension ``string_tension_lb`` [lb] (:mod:`racketopt.config.customise`).
+    """
 
     variables: tuple[Variable, ...]
     objective: Objective
     constraints: Constraints = Constraints()
     solver: SolverSettings = SolverSettings()
+    recipe: RecipeSettings = RecipeSettings()
+
+    @property
+    def customises(self) -> bool:
+        """Whether any variable is a lead mass or the tension."""
+        return any(v.name.startswith("lead_g.") or v.name == "string_tension_lb" for v in self.variables)
 
 
 def bound_names(constraints: Constraints) -> list[str]:
@@ -178,6 +211,9 @@ def bound_names(constraints: Constraints) -> list[str]:
     names += ["rebound_speed_min"] * (constraints.rebound_speed_min is not None)
     names += ["e_apparent_min"] * (constraints.e_apparent_min is not None)
     names += ["hand_force_max"] * (constraints.hand_force_max is not None)
+    for name, lo, hi in constraints.spec:
+        names += [f"spec_{name}_min"] * (lo is not None) + [f"spec_{name}_max"] * (hi is not None)
+    names += ["lead_total_max_g"] * (constraints.lead_total_max_g is not None)
     return names
 
 

@@ -367,6 +367,8 @@ class Racket:
         Dynamic stiffness of the ball in series with the string bed [N/m].
     source : str
         Where the numbers come from (free text, e.g. a spec-sheet page).
+    lead_positions_cm : tuple
+        The config's own lead positions ``(name, cm from the butt)`` beside the standard ones.
     """
 
     geometry: RacketGeometry
@@ -377,6 +379,7 @@ class Racket:
     spec: SpecSheet | None = None
     ball_stiffness: float = BALL_STIFFNESS
     source: str = ""
+    lead_positions_cm: tuple[tuple[str, float], ...] = ()
 
     def face_centre_p(self) -> float:
         """The impact point p [m] at the centre of the strings."""

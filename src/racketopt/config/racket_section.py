@@ -18,9 +18,10 @@ from .spec import ModelSpec
 from .yamltree import Tree, choice, number, section
 
 RACKET_KEYS = ("length_cm", "tip_end", "g_from_butt_cm", "grip_from_butt_cm", "hand_from_butt_cm", "head_size_in2",
-               "pattern", "string_tension_lb", "ball_stiffness", "spec", "source")
+               "pattern", "string_tension_lb", "ball_stiffness", "spec", "source", "lead_positions_cm")
 SPEC_KEYS = ("mass_g", "balance_cm", "points_head_light", "swingweight_kgcm2", "frequency_hz", "ra")
 _PATTERN = re.compile(r"^\s*(\d+)\s*[x×X]\s*(\d+)\s*$")
+_POSITION_NAME = re.compile(r"^[a-z0-9_]{1,40}$")
 
 
 def _pattern(tree: Tree, value: Any) -> tuple[int, int]:
@@ -42,6 +43,22 @@ def _cm(tree: Tree, r: dict, key: str, lo: float, hi: float) -> float | None:
         return None
     value = number(tree, f"racket.{key}", r[key], minimum=lo, maximum=hi)
     return value / 100
+
+
+def _lead_positions(tree: Tree, r: dict, length: float) -> tuple[tuple[str, float], ...]:
+    """``racket.lead_positions_cm``: the config's own lead positions, name -> cm from the butt."""
+    key = "racket.lead_positions_cm"
+    value = r.get("lead_positions_cm")
+    if value is None:
+        return ()
+    if not isinstance(value, dict) or not value:
+        raise tree.error(key, "give a mapping of position names to cm from the butt, e.g. {bumper: 67}")
+    out = []
+    for name, cm in value.items():
+        if not isinstance(name, str) or not _POSITION_NAME.match(name):
+            raise tree.error(f"{key}.{name}", "a position name is 1-40 lower-case letters, digits or _")
+        out.append((name, number(tree, f"{key}.{name}", cm, minimum=0, maximum=length * 100)))
+    return tuple(out)
 
 
 def _spec_sheet(tree: Tree, r: dict, length: float, tension: float | None, head: float, pattern) -> SpecSheet:
@@ -115,4 +132,5 @@ def parse_racket(tree: Tree, spec: ModelSpec, params: Params, given: set[str]) -
             params = params_from_spec(sheet, params, geometry, ball)
         except ParameterError as exc:
             raise tree.error(f"racket.spec.{exc.name}", str(exc).partition(": ")[2]) from None
-    return Racket(geometry, head, pattern[0], pattern[1], tension, sheet, ball, source), params
+    positions = _lead_positions(tree, r, length)
+    return Racket(geometry, head, pattern[0], pattern[1], tension, sheet, ball, source, positions), params

@@ -18,6 +18,8 @@ from .design import (KEEP, MEASURES, OBJECTIVES, Constraints, Design, Objective,
 from .params import PARAM_NAMES, Params
 from .racket import Racket
 from .racket_section import parse_racket
+from .customise_section import (parse_customisation_variables, parse_lead_total, parse_recipe,
+                                parse_spec_constraints)
 from .settings import METHODS, ReportSettings, SimSettings, SweepSettings
 from .spot_windows import parse_spot_windows, spot_kind
 from .spec import CONTACTS, FORMULATIONS, ModelSpec
@@ -208,15 +210,17 @@ def _zone(tree: Tree, key: str, value: Any, params: Params) -> tuple[float, floa
     return a, b
 
 
-def _parse_design(tree: Tree, spec: ModelSpec, params: Params) -> Design | None:
-    d = section(tree, tree.data, "design", ("variables", "objective", "constraints", "solver"))
+def _parse_design(tree: Tree, spec: ModelSpec, params: Params, racket: Racket | None) -> Design | None:
+    d = section(tree, tree.data, "design", ("variables", "objective", "constraints", "solver", "recipe"))
     if not d:
         return None
-    vars_raw = section(tree, d, "design.variables", tuple(PARAM_NAMES), required=True)
+    vars_raw = section(tree, d, "design.variables", (*PARAM_NAMES, "lead_g", "string_tension_lb"), required=True)
     if not vars_raw:
-        raise tree.error("design.variables", "name at least one model parameter")
+        raise tree.error("design.variables", "name at least one model parameter, lead position or the tension")
     variables = []
     for name, value in vars_raw.items():
+        if name in ("lead_g", "string_tension_lb"):
+            continue
         key = f"design.variables.{name}"
         lower, upper, start = _bounds(tree, key, value)
         try:
@@ -225,16 +229,18 @@ def _parse_design(tree: Tree, spec: ModelSpec, params: Params) -> Design | None:
         except ParameterError as exc:
             raise tree.error(key, f"bounds: {str(exc).partition(': ')[2]}") from None
         variables.append(Variable(name, lower, upper, start))
+    variables += parse_customisation_variables(tree, vars_raw, racket, params)
     objective = _parse_objective(tree, d, params, spec)
     _check_points_stay_on_rod(tree, objective, variables, params)
-    constraints = _parse_constraints(tree, d, spec, params, {v.name for v in variables})
+    constraints = _parse_constraints(tree, d, spec, params, {v.name for v in variables}, racket)
     solver = _parse_solver(tree, d)
+    recipe = parse_recipe(tree, d)
     n_points = objective.points if objective.name == "wide_sweet_spot" else 1
     if n_points * solver.samples > limits.MAX_NLP_VALUES:
         raise tree.error("design.solver.samples", f"{n_points} objective points x {solver.samples} samples = "
                          f"{n_points * solver.samples:,} epigraph constraints: more than the limit "
                          f"{limits.MAX_NLP_VALUES:,}")
-    return Design(tuple(variables), objective, constraints, solver)
+    return Design(tuple(variables), objective, constraints, solver, recipe)
 
 
 def _check_points_stay_on_rod(tree: Tree, objective: Objective, variables: list, params: Params):
@@ -297,16 +303,18 @@ def _parse_objective(tree: Tree, d: dict, params: Params, spec: ModelSpec) -> Ob
     return Objective(name, p, zone, points, measure, weights, keep, neighbour, kind)
 
 
-def _parse_constraints(tree: Tree, d: dict, spec: ModelSpec, params: Params, variables: set) -> Constraints:
-    keys = ("total_mass", "frequencies", "rebound_speed", "e_apparent", "hand_force", "sweet_spot_window")
+def _parse_constraints(tree: Tree, d: dict, spec: ModelSpec, params: Params, variables: set,
+                       racket: Racket | None) -> Constraints:
+    keys = ("total_mass", "frequencies", "rebound_speed", "e_apparent", "hand_force", "sweet_spot_window", "spec",
+            "lead_total_g")
     c = section(tree, d, "design.constraints", keys)
     total_mass = None
     if "total_mass" in c:
         v = c["total_mass"]
         total_mass = params.m2 + params.m3 if v == "fixed" else number(tree, "design.constraints.total_mass", v,
                                                                          positive=True)
-        if not ({"m2", "m3"} & variables):
-            raise tree.error("design.constraints.total_mass", "needs m2 or m3 among the design variables")
+        if not ({"m2", "m3"} & variables) and not any(v.startswith("lead_g.") for v in variables):
+            raise tree.error("design.constraints.total_mass", "needs m2, m3 or lead among the design variables")
     freqs = []
     raw_f = c.get("frequencies", [])
     if not isinstance(raw_f, list):
@@ -348,7 +356,9 @@ def _parse_constraints(tree: Tree, d: dict, spec: ModelSpec, params: Params, var
             raise tree.error("design.constraints.hand_force", "give {max: NEWTONS}")
         hand = number(tree, "design.constraints.hand_force.max", v["max"], positive=True)
     windows = parse_spot_windows(tree, c["sweet_spot_window"], spec, params) if "sweet_spot_window" in c else ()
-    return Constraints(total_mass, tuple(freqs), rebound, e_app, hand, windows)
+    spec_bounds = parse_spec_constraints(tree, c, racket)
+    lead_total = parse_lead_total(tree, c, variables)
+    return Constraints(total_mass, tuple(freqs), rebound, e_app, hand, windows, spec_bounds, lead_total)
 
 
 def _parse_solver(tree: Tree, d: dict) -> SolverSettings:
@@ -407,7 +417,7 @@ def _parse(tree: Tree, name: str | None) -> Config:
     racket, params = parse_racket(tree, spec, params, given)
     settings, p = _parse_simulation(tree, params)
     sweep = _parse_sweep(tree, params, settings)
-    design = _parse_design(tree, spec, params)
+    design = _parse_design(tree, spec, params, racket)
     report = _parse_report(tree, params, design)
     cfg_name = safe_name(tree, tree.data.get("name", name))
     raw = copy.deepcopy(tree.data)

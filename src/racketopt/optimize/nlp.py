@@ -26,11 +26,13 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from ..config.customise import customised, is_customisation, lead_positions, variable_baseline
 from ..config.design import objective_points, reference_point
 from ..config.params import PARAM_NAMES
 from ..config.schema import Config
 from ..config.settings import SimSettings
 from ..config.spec import ModelSpec
+from ..config.spec_quantities import spec_quantity
 from ..errors import SolveError
 from ..model.equations import N_STATES, OUTPUT_NAMES, STATE_NAMES
 from ..model.frequencies import natural_frequencies_expr
@@ -135,8 +137,16 @@ def build_problem(cfg: Config, scale: float) -> DesignNLP:
         return sym
 
     theta_list = [fixed[i] for i in range(len(PARAM_NAMES))]
+    changes = {}  # lead [g] and tension [lb]: they act on m2, m3, I and k1 through the geometry
     for i, n in enumerate(names):
-        theta_list[PARAM_NAMES.index(n)] = lower[i] + (upper[i] - lower[i]) * z[i]
+        value = lower[i] + (upper[i] - lower[i]) * z[i]
+        if is_customisation(n):
+            changes[n] = value
+        else:
+            theta_list[PARAM_NAMES.index(n)] = value
+    if changes:
+        values = customised(dict(zip(PARAM_NAMES, theta_list)), changes, cfg.racket, lead_positions(cfg.racket))
+        theta_list = [values[n] for n in PARAM_NAMES]
     theta = ca.vertcat(*theta_list)
 
     points = objective_points(cfg)
@@ -184,7 +194,7 @@ def build_problem(cfg: Config, scale: float) -> DesignNLP:
     elif o.name == "min_peak" or o.keep == "quiet":
         f = spread[0]
     else:  # place_sweet_spot, keep close to the baseline
-        base = np.array([getattr(cfg.params, n) for n in names])
+        base = np.array([variable_baseline(cfg, n) for n in names])
         f = ca.sumsqr((lower + (upper - lower) * z - base) / (upper - lower))
     if o.name == "place_sweet_spot" and o.kind == "vibration":
         here = smooth_ptp(alpha[0, :], LSE_SHARPNESS)
@@ -207,6 +217,7 @@ def build_problem(cfg: Config, scale: float) -> DesignNLP:
             if hi is not None:
                 add(f"frequency_mode_{mode}_max", knob(f"frequency_mode_{mode}_max", hi) - freqs[mode - 1],
                     0.0, ca.inf, None, hi)
+    spec_constraints(add, knob, cfg, dict(zip(PARAM_NAMES, theta_list)), changes)
     if need_states:
         Y, O = res[1], res[2]
         v1_end = ca.vertcat(*[Y[N_STATES * j + STATE_NAMES.index("v1"), -1] for j in range(n_obj)])
@@ -248,6 +259,22 @@ def build_problem(cfg: Config, scale: float) -> DesignNLP:
     in_rad = not (o.name == "place_sweet_spot" and o.keep == "baseline")
     return DesignNLP(cfg, names, lower, upper, solver, lbx, ubx, np.array(lbg), np.array(ubg), n_slack,
                     init, scale, points, rows, p_names, np.array(p_values), scale if in_rad else 1.0)
+
+
+def spec_constraints(add, knob, cfg: Config, values: dict, changes: dict):
+    """Bounds on spec-sheet quantities (bench units, scaled by the bound) and the lead budget."""
+    c = cfg.design.constraints
+    for name, lo, hi in c.spec:
+        q = spec_quantity(name, values, cfg.racket.geometry)
+        unit = max(abs(lo or 0.0), abs(hi or 0.0), 1e-9)
+        if lo is not None:
+            add(f"spec_{name}_min", (q - knob(f"spec_{name}_min", lo)) / unit, 0.0, ca.inf, lo, None)
+        if hi is not None:
+            add(f"spec_{name}_max", (knob(f"spec_{name}_max", hi) - q) / unit, 0.0, ca.inf, None, hi)
+    if c.lead_total_max_g is not None:
+        lead = sum(v for n, v in changes.items() if n.startswith("lead_g."))
+        add("lead_total_max_g", (knob("lead_total_max_g", c.lead_total_max_g) - lead) / c.lead_total_max_g,
+            0.0, ca.inf, None, c.lead_total_max_g)
 
 
 def baseline_scale(cfg: Config) -> float:

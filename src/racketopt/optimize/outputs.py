@@ -6,11 +6,15 @@ from pathlib import Path
 
 from ..analysis.specsheet import spec_sheet
 from ..config.schema import Config
-from ..io.files import write_columns, write_json
+from ..io.files import write_columns, write_json, write_text
 from ..io.record import provenance
 from ..plots.style import save_figure
 from ..plots.sweetspot import sweet_spot_figure
-from ..units import PARAMETERS as UNITS
+from ..config.customise import variable_baseline
+from ..config.derived import config_text, derived_config
+from ..units import unit_of
+from .recipe import Recipe, make_recipe
+from .recipe_text import instructions, one_line, recipe_markdown, verdict_lines
 from .solver import SolveResult, solve
 
 
@@ -19,11 +23,12 @@ def summary_table(result: SolveResult) -> str:
     d = result.cfg.design
     lines = [f"design problem {result.cfg.name}: {d.objective.name} ({result.cfg.spec.formulation} formulation, "
              f"{result.cfg.spec.contact} contact)", ""]
-    lines.append(f"{'variable':<10}{'baseline':>14}{'optimum':>14}{'change':>10}  bounds")
+    width = max(10, *(len(v.name) + 1 for v in d.variables))
+    lines.append(f"{'variable':<{width}}{'baseline':>14}{'optimum':>14}{'change':>10}  bounds")
     for v in d.variables:
-        b, o = getattr(result.baseline, v.name), getattr(result.optimum, v.name)
+        b, o = variable_baseline(result.cfg, v.name), result.values.get(v.name, variable_baseline(result.cfg, v.name))
         change = f"{(o - b) / b * 100:>+9.1f}%" if b != 0 else f"{'n/a':>10}"
-        lines.append(f"{v.name:<10}{b:>14.6g}{o:>14.6g}{change}  [{v.lower:g}, {v.upper:g}] {UNITS[v.name]}")
+        lines.append(f"{v.name:<{width}}{b:>14.6g}{o:>14.6g}{change}  [{v.lower:g}, {v.upper:g}] {unit_of(v.name)}")
     bv, ov = result.baseline_verified, result.optimum_verified
     if bv is None or ov is None:
         lines += ["", f"no verified values: {result.message}",
@@ -106,8 +111,48 @@ def solve_and_write(cfg: Config, out, log=print) -> SolveResult:
             target=o.p if o.name in ("place_sweet_spot", "min_peak") else None)
         save_figure(fig, out / "sweet_spot.png")
         written += ["curves.csv", "sweet_spot.png"]
-    write_json(out / "result.json", {**result.as_dict(), "provenance": provenance(cfg)})
+    extra = {}
+    if cfg.design.customises and result.values and result.optimum_verified is not None:
+        recipe = make_recipe(cfg, result.values, _level(result), (result.spec_sheets or {}).get("baseline"))
+        extra["recipe"] = recipe.as_dict()
+        write_recipe(out, cfg, result, recipe)
+        written += ["recipe.md", "customised.yaml"]
+    write_json(out / "result.json", {**result.as_dict(), **extra, "provenance": provenance(cfg)})
     log("")
     log(summary_table(result))
+    if "recipe" in extra:
+        log("")
+        log("recipe (rounded, re-verified): " + one_line(recipe.lead, recipe.tension))
     log(f"wrote {out}/{', '.join(written)}")
     return result
+
+
+def _level(result: SolveResult):
+    bv = result.baseline_verified
+    return None if bv is None else bv.sweet_spot.level
+
+
+def write_recipe(out: Path, cfg: Config, result: SolveResult, recipe: Recipe):
+    """recipe.md and customised.yaml of a customisation solve."""
+    v = recipe.verified
+    unit = "rad/s^2" if cfg.design.objective.name != "place_sweet_spot" or cfg.design.objective.keep == "quiet" \
+        else "sum of squared relative changes"
+    verdict = verdict_lines(cfg.design.objective.name, result.baseline_verified.objective,
+                            result.optimum_verified.objective, None if v is None else v.objective, unit,
+                            [] if v is None else v.constraints, recipe.failure)
+    if result.status != "optimal":
+        verdict.insert(0, f"The solve did not end optimal: {result.message}. This recipe is its best design.")
+    made = [f"- config: {cfg.source} ({cfg.spec.formulation} formulation, {cfg.spec.contact} contact)",
+            f"- lead at fixed places on the frame's geometry, tension through the string bed (docs/customise.md); "
+            f"rounded to {cfg.design.recipe.resolution_g:g} g and {cfg.design.recipe.tension_resolution_lb:g} lb",
+            "- result.json holds the numbers, the verification and the provenance"]
+    write_text(out / "recipe.md", recipe_markdown(cfg.name, recipe.lead, recipe.tension, recipe.spec_before,
+                                                  recipe.spec_after, verdict, made, cfg.spec.formulation))
+    tension = recipe.tension["lb"] if recipe.tension else None
+    data = derived_config(cfg, recipe.params, tension, f"{cfg.name}_customised",
+                          f"{cfg.name} after the recipe: " + one_line(recipe.lead, recipe.tension))
+    header = [f"{cfg.name} customised by racketopt solve: the rounded, re-verified recipe applied.",
+              *("  " + step for step in instructions(recipe.lead, recipe.tension)),
+              "The lumped parameters below include the lead and the tension; the spec sheet the frame",
+              "came from is left out (it describes the frame before the lead)."]
+    write_text(out / "customised.yaml", config_text(data, header))

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..config.customise import params_of_design, variable_baseline
 from ..config.design import objective_points
 from ..config.params import Params
 from ..config.schema import Config
@@ -56,6 +57,9 @@ class SolveResult:
     #: The spec sheets of baseline and optimum (``racketopt spec --json`` each), set by
     #: :func:`racketopt.optimize.outputs.solve_and_write`; None from :func:`solve` alone.
     spec_sheets: dict | None = None
+    #: The optimum's design-variable values by name (model parameters, ``lead_g.*`` [g],
+    #: ``string_tension_lb`` [lb]); empty when the solve never ran.
+    values: dict = field(default_factory=dict)
 
     def as_dict(self) -> dict:
         """The ``result.json`` content (without provenance).
@@ -95,7 +99,8 @@ class SolveResult:
             "design": self.optimum.as_dict(),
             "baseline_design": self.baseline.as_dict(),
             "variables": [{"name": v.name, "lower": v.lower, "upper": v.upper,
-                           "baseline": getattr(self.baseline, v.name), "optimum": getattr(self.optimum, v.name)}
+                           "baseline": variable_baseline(self.cfg, v.name),
+                           "optimum": self.values.get(v.name, variable_baseline(self.cfg, v.name))}
                           for v in d.variables],
             "sweet_spot": {**sweet_spot,
                            "width_level": _get(bs, "level"),
@@ -119,10 +124,10 @@ def _get(obj, name: str, default=None):
     return default if obj is None else getattr(obj, name)
 
 
-def _verify_or_none(cfg: Config, params: Params, level=None) -> tuple[Verified | None, str]:
+def _verify_or_none(cfg: Config, params: Params, level=None, values=None) -> tuple[Verified | None, str]:
     """The verification of a design, or (None, why) when its integration fails."""
     try:
-        return verify(cfg, params, level), ""
+        return verify(cfg, params, level, values), ""
     except IntegrationError as exc:
         return None, str(exc)
 
@@ -132,7 +137,7 @@ def starting_points(cfg: Config) -> np.ndarray:
     d = cfg.design
     first = []
     for v in d.variables:
-        value = v.start if v.start is not None else min(max(getattr(cfg.params, v.name), v.lower), v.upper)
+        value = v.start if v.start is not None else min(max(variable_baseline(cfg, v.name), v.lower), v.upper)
         first.append((value - v.lower) / (v.upper - v.lower))
     return random_starts(first, d.solver.starts, d.solver.seed)
 
@@ -221,14 +226,15 @@ def solve(cfg: Config, log=print) -> SolveResult:
         # keep what was learned: the start with the lowest objective, however it ended
         finite = [o for o in outcomes if np.isfinite(o.objective)]
         pick = min(finite, key=lambda o: o.objective) if finite else outcomes[0]
-        optimum = cfg.params.replace(**pick.design)
-        optimum_verified, _failure = _verify_or_none(cfg, optimum, level)
+        optimum = params_of_design(cfg, pick.design)
+        optimum_verified, _failure = _verify_or_none(cfg, optimum, level, pick.design)
         message = "IPOPT did not succeed from any start: " + "; ".join(sorted({o.return_status for o in outcomes}))
         return SolveResult("failed", message, cfg, cfg.params, optimum, baseline_verified, optimum_verified,
-                           outcomes, time.perf_counter() - t0, iterations, pick.objective, problem=problem)
+                           outcomes, time.perf_counter() - t0, iterations, pick.objective, problem=problem,
+                           values=dict(pick.design))
     fval, design, lam = best
-    optimum = cfg.params.replace(**design)
-    optimum_verified, optimum_failure = _verify_or_none(cfg, optimum, level)
+    optimum = params_of_design(cfg, design)
+    optimum_verified, optimum_failure = _verify_or_none(cfg, optimum, level, design)
     multipliers = {name: lam["g"][rows].tolist() for name, rows, _lo, _hi in problem.constraint_rows
                    if not name.startswith("epigraph")}
     # envelope theorem: d(optimal objective)/d(fixed parameter or bound) = -lam_p (NLP units)
@@ -245,4 +251,5 @@ def solve(cfg: Config, log=print) -> SolveResult:
         bad = [c["name"] for c in optimum_verified.constraints if not c["holds"]]
         status, message = "failed", "IPOPT succeeded but the verified optimum violates: " + ", ".join(bad)
     return SolveResult(status, message, cfg, cfg.params, optimum, baseline_verified, optimum_verified, outcomes,
-                       time.perf_counter() - t0, iterations, fval, multipliers, envelope, problem)
+                       time.perf_counter() - t0, iterations, fval, multipliers, envelope, problem,
+                       values=dict(design))

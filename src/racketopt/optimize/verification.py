@@ -9,7 +9,10 @@ import numpy as np
 from ..analysis.modal import modes
 from ..analysis.sweetspot import SweetSpot, curve_for_config, peak_to_peak_at
 from ..analysis.sweetspots import three_sweet_spots
+from ..config.customise import is_customisation, variable_baseline
 from ..config.design import objective_points, reference_point
+from ..config.racket import POINT, SWING_AXIS, free_frequencies, mass_properties
+from ..config.spec_quantities import SPEC_QUANTITIES
 from ..config.params import Params
 from ..config.schema import Config
 from ..simulation.impacts import simulate_many
@@ -33,7 +36,7 @@ def _or_nan(value: float | None) -> float:
     return float("nan") if value is None else float(value)
 
 
-def verify(cfg: Config, params: Params, level: float | None = None) -> Verified:
+def verify(cfg: Config, params: Params, level: float | None = None, values: dict | None = None) -> Verified:
     """Re-simulate a design independently (finer samples, 100x tighter tolerances, exact contact).
 
     Parameters
@@ -44,6 +47,9 @@ def verify(cfg: Config, params: Params, level: float | None = None) -> Verified:
     level : float, optional
         Width level [rad/s^2] of the sweet spot (default: the config's sweep level), so
         that an optimum's width can be measured at the baseline's level.
+    values : dict, optional
+        The design-variable values that gave ``params`` (lead [g], tension [lb], model
+        parameters); default: read the model parameters from ``params``, lead 0 g.
 
     Returns
     -------
@@ -56,6 +62,12 @@ def verify(cfg: Config, params: Params, level: float | None = None) -> Verified:
     fine = cfg.settings.tighter(100.0, d.solver.verify_refine)
     points = objective_points(cfg)
     pp = peak_to_peak_at(params, points, cfg.spec, fine)
+
+    def value_of(name):
+        if values is not None and name in values:
+            return float(values[name])
+        return variable_baseline(cfg, name) if is_customisation(name) else getattr(params, name)
+
     c = d.constraints
     kinds = {w.kind for w in c.sweet_spot_windows} | ({o.kind} if o.name == "place_sweet_spot" else set())
     if kinds - {"vibration"}:  # the shock and power sweet spots re-located on the sweep's range too
@@ -70,8 +82,8 @@ def verify(cfg: Config, params: Params, level: float | None = None) -> Verified:
     elif o.name == "place_sweet_spot" and o.keep == "baseline":
         names = [v.name for v in d.variables]
         rng = np.array([v.upper - v.lower for v in d.variables])
-        base = np.array([getattr(cfg.params, n) for n in names])
-        objective = float(np.sum(((np.array([getattr(params, n) for n in names]) - base) / rng) ** 2))
+        base = np.array([variable_baseline(cfg, n) for n in names])
+        objective = float(np.sum(((np.array([value_of(n) for n in names]) - base) / rng) ** 2))
     else:
         objective = float(pp[0])
     constraints = []
@@ -85,7 +97,7 @@ def verify(cfg: Config, params: Params, level: float | None = None) -> Verified:
                             "holds": bool(ok), "active": bool(active)})
 
     for v in d.variables:
-        record(f"bounds_{v.name}", getattr(params, v.name), v.lower, v.upper, "")
+        record(f"bounds_{v.name}", value_of(v.name), v.lower, v.upper, "")
     if c.total_mass is not None:
         record("total_mass", params.m2 + params.m3, c.total_mass, c.total_mass, "kg")
     if c.frequencies:
@@ -109,6 +121,26 @@ def verify(cfg: Config, params: Params, level: float | None = None) -> Verified:
         record(name, _or_nan(located[o.kind]), o.p - 0.005, o.p + 0.005, "m")
     for i, w in enumerate(c.sweet_spot_windows):  # the re-located spot must lie in its window
         record(f"sweet_spot_window_{i + 1}_{w.kind}", _or_nan(located[w.kind]), *w.interval, "m")
+    record_spec(record, cfg, params, values or {})
     # bounds hold by construction; "active" for bounds means at a bound
     feasible = all(r["holds"] for r in constraints)
     return Verified(objective, [float(x) for x in pp], curve, constraints, feasible)
+
+
+def record_spec(record, cfg: Config, params: Params, values: dict):
+    """Spec-sheet bounds and the lead budget, from the rigid-body numbers of the racket and
+    the eigenvalues of its free modes (not the NLP's closed forms)."""
+    c = cfg.design.constraints
+    if c.spec:
+        g = cfg.racket.geometry
+        props = mass_properties(params, g)
+        numbers = {"mass_g": props.mass * 1000, "balance_cm": props.balance * 100,
+                   "points_head_light": (g.length / 2 - props.balance) / POINT,
+                   "swingweight_kgcm2": props.inertia_about(SWING_AXIS) * 1e4,
+                   "recoilweight_kgcm2": props.inertia_cm * 1e4, "mgr_over_i": props.mgr_over_i(),
+                   "frequency_hz": float(free_frequencies(params)[0])}
+        for name, lo, hi in c.spec:
+            record(f"spec_{name}", float(numbers[name]), lo, hi, SPEC_QUANTITIES[name])
+    if c.lead_total_max_g is not None:
+        total = sum(float(v) for n, v in values.items() if n.startswith("lead_g."))
+        record("lead_total_g", total, None, c.lead_total_max_g, "g")

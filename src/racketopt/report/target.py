@@ -77,7 +77,22 @@ def load_target(target) -> Target:
         cfg = _config_of_result(stored, result_path)
         return Target(cfg, stored, result_path.parent)
     cfg = load(path)
+    check_reportable(cfg)
     return Target(cfg, None, Path("results") / cfg.name / "report")
+
+
+def check_reportable(cfg: Config) -> None:
+    """The sensitivity report covers designs over lumped parameters; a customisation's is its recipe.
+
+    Raises
+    ------
+    ConfigError
+        When lead or the tension is among the design variables (key ``design.variables``).
+    """
+    if cfg.design is not None and cfg.design.customises:
+        raise ConfigError(cfg.source, None, "design.variables", "lead or tension among the design variables: the "
+                          "sensitivity report covers lumped-parameter designs only; a customisation solve writes "
+                          "recipe.md and result.json's recipe instead (docs/customise.md)")
 
 
 def stored_optimum(stored: dict, path) -> Params:
@@ -197,5 +212,6 @@ def _config_of_result(stored: dict, path: Path) -> Config:
     cfg = from_dict(raw, source=src, name=stored["provenance"].get("config_name") or raw.get("name"))
     if cfg.design is None:
         raise ConfigError(src, None, "design", "the stored config has no design section: not a solve result")
+    check_reportable(cfg)
     _check_design(stored, cfg, path)  # validate now, before anything is computed or written
     return cfg

@@ -1,0 +1,51 @@
+"""Configs derived from a config: the racket after a customisation or a match.
+
+A derived racket is written with its lumped parameters under ``model.params`` and its
+frame's geometry spelled out (G, grip mass, hand, tip end), without the spec sheet it may
+have come from: the spec sheet described the frame before the lead was added. Everything
+else of the config (model variant, simulation, sweep, design problem) is kept, so that
+every command accepts the derived file as it accepted the original.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import yaml
+
+from .params import Params
+
+
+def derived_config(cfg, params: Params, tension_lb: float | None, name: str, description: str) -> dict:
+    """The plain data of a config for ``params`` on ``cfg``'s frame.
+
+    Parameters
+    ----------
+    cfg : Config
+        The config the racket came from (must have a racket section).
+    params : Params
+        The new lumped parameters.
+    tension_lb : float or None
+        The stringing tension [lb] to record (None: keep the config's).
+    name, description : str
+        Of the new config.
+    """
+    raw = copy.deepcopy(cfg.raw)
+    raw["name"] = name
+    raw["description"] = description
+    model = raw.setdefault("model", {})
+    model["params"] = {k: float(v) for k, v in params.as_dict().items()}
+    g = cfg.racket.geometry
+    racket = raw.setdefault("racket", {})
+    racket.pop("spec", None)
+    racket.update({"length_cm": g.length * 100, "tip_end": g.tip_end, "g_from_butt_cm": g.g_from_butt * 100,
+                   "grip_from_butt_cm": g.grip_from_butt * 100, "hand_from_butt_cm": g.hand_from_butt * 100})
+    if tension_lb is not None:
+        racket["string_tension_lb"] = float(tension_lb)
+    return raw
+
+
+def config_text(data: dict, header: list[str]) -> str:
+    """YAML text of config data, with ``header`` lines as comments on top."""
+    comments = "".join(f"# {line}\n" for line in header)
+    return comments + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100)

@@ -1,0 +1,138 @@
+"""A customisation result as a bench recipe: rounded lead and tension, re-verified.
+
+The optimiser's lead masses are continuous; a customiser cuts lead tape to a resolution
+(``design.recipe.resolution_g``, default 0.5 g) and sets the machine to a resolution of the
+tension. The recipe rounds each mass to the nearest multiple within its bounds (rounding
+down the largest round-ups while a lead budget would be exceeded), rounds the tension, and
+verifies the rounded design again as :func:`racketopt.optimize.verification.verify` does: the
+recipe's numbers are those of what the customiser will actually build.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..analysis.specsheet import spec_sheet
+from ..config.customise import LEAD_PREFIX, TENSION, lead_positions, params_of_design, variable_baseline
+from ..config.params import Params
+from ..config.schema import Config
+from ..errors import IntegrationError
+from .verification import Verified, verify
+
+
+@dataclass
+class Recipe:
+    """What to do to the frame, and what it does.
+
+    Attributes
+    ----------
+    lead : list of dict
+        One per lead position: ``position``, ``label``, ``from_butt_cm``, ``optimum_g``
+        (continuous) and ``grams`` (rounded).
+    tension : dict or None
+        ``baseline_lb``, ``optimum_lb`` and ``lb`` (rounded), when the tension is a variable.
+    values : dict
+        The rounded design-variable values.
+    params : Params
+        The lumped parameters of the rounded design.
+    verified : Verified or None
+        The rounded design verified (None when its integration failed).
+    failure : str
+        Why the verification could not run ("" when it did).
+    spec_before, spec_after : dict
+        Spec sheets (``racketopt spec --json``) of the baseline and of the rounded design.
+    """
+
+    lead: list
+    tension: dict | None
+    values: dict
+    params: Params
+    verified: Verified | None
+    failure: str
+    spec_before: dict
+    spec_after: dict
+
+    @property
+    def lead_total_g(self) -> float:
+        """Rounded lead over all positions [g]."""
+        return float(sum(item["grams"] for item in self.lead))
+
+    def as_dict(self) -> dict:
+        """The ``recipe`` key of ``result.json``."""
+        v = self.verified
+        return {"lead": self.lead, "lead_total_g": self.lead_total_g, "tension": self.tension,
+                "values": self.values, "params": self.params.as_dict(),
+                "verified": None if v is None else {"objective": v.objective, "feasible": v.feasible,
+                                                    "constraints": v.constraints,
+                                                    "sweet_spot": v.sweet_spot.as_dict()},
+                "verification_failure": self.failure or None,
+                "spec_before": self.spec_before, "spec_after": self.spec_after,
+                "units": {"grams": "g", "lb": "lb"}}
+
+
+def _round_to(x: float, step: float, lower: float, upper: float) -> float:
+    """``x`` to the nearest multiple of ``step`` inside [lower, upper] (at a bound if none is)."""
+    lo, hi = math.ceil(lower / step - 1e-9) * step, math.floor(upper / step + 1e-9) * step
+    if lo > hi:
+        return min(max(x, lower), upper)
+    return float(min(max(round(x / step) * step, lo), hi))
+
+
+def rounded_values(cfg: Config, values: dict) -> dict:
+    """The design-variable values rounded to the bench's resolution (see the module docstring)."""
+    d = cfg.design
+    step_g, step_lb = d.recipe.resolution_g, d.recipe.tension_resolution_lb
+    out = dict(values)
+    bounds = {v.name: v for v in d.variables}
+    for name, x in values.items():
+        if name.startswith(LEAD_PREFIX):
+            out[name] = _round_to(x, step_g, bounds[name].lower, bounds[name].upper)
+        elif name == TENSION:
+            out[name] = _round_to(x, step_lb, bounds[name].lower, bounds[name].upper)
+    budget = d.constraints.lead_total_max_g
+    lead = [n for n in out if n.startswith(LEAD_PREFIX)]
+    while budget is not None and sum(out[n] for n in lead) > budget + 1e-9:
+        ups = [n for n in lead if out[n] - step_g >= bounds[n].lower - 1e-9]
+        if not ups:
+            break
+        worst = max(ups, key=lambda n: out[n] - values[n])
+        out[worst] = float(out[worst] - step_g)
+    return out
+
+
+def make_recipe(cfg: Config, values: dict, level: float | None = None, baseline_spec: dict | None = None) -> Recipe:
+    """Round a customisation optimum, verify it, and put the spec sheets before and after.
+
+    Parameters
+    ----------
+    cfg : Config
+        The design problem (its ``design.recipe`` gives the resolutions).
+    values : dict
+        The optimum's design-variable values.
+    level : float, optional
+        Width level [rad/s^2] of the sweet spot (the baseline's), as in the solve's verification.
+    baseline_spec : dict, optional
+        The baseline's spec sheet if already computed.
+    """
+    rounded = rounded_values(cfg, values)
+    params = params_of_design(cfg, rounded)
+    try:
+        verified, failure = verify(cfg, params, level, rounded), ""
+    except IntegrationError as exc:
+        verified, failure = None, str(exc)
+    positions = lead_positions(cfg.racket)
+    lead = []
+    for name, x in values.items():
+        if name.startswith(LEAD_PREFIX):
+            where = positions[name[len(LEAD_PREFIX):]]
+            lead.append({"position": where.name, "label": where.label, "from_butt_cm": where.from_butt * 100,
+                         "optimum_g": float(x), "grams": rounded[name]})
+    tension = None
+    if TENSION in values:
+        tension = {"baseline_lb": variable_baseline(cfg, TENSION), "optimum_lb": float(values[TENSION]),
+                   "lb": rounded[TENSION]}
+    vib = None if verified is None else verified.sweet_spot
+    before = baseline_spec if baseline_spec is not None else spec_sheet(cfg).as_json()
+    after = spec_sheet(cfg, params, vibration=vib).as_json()
+    return Recipe(lead, tension, rounded, params, verified, failure, before, after)

@@ -1,0 +1,109 @@
+"""The words of a recipe: what to add where, the tension, and the spec sheet before and after.
+
+Formatting only: every number comes from a :class:`racketopt.optimize.recipe.Recipe` (or a
+match's result) already computed.
+"""
+
+from __future__ import annotations
+
+from ..units import fmt
+
+#: Spec-sheet rows of a recipe: (key of ``spec --json``, label, unit, digits after the point).
+SPEC_ROWS = (("mass_g", "mass", "g", 1), ("balance_cm", "balance", "cm from the butt", 2),
+             ("points_head_light", "balance", "pts head-light", 1), ("swingweight_kgcm2", "swingweight", "kg cm²", 1),
+             ("recoilweight_kgcm2", "recoilweight", "kg cm²", 1), ("mgr_over_i", "MgR/I", "1/s²", 2),
+             ("frequency_hz", "free frame frequency", "Hz", 1))
+SPOT_ROWS = (("vibration", "vibration (least first peak-to-peak)"), ("shock", "shock (least peak hand force)"),
+             ("power", "power (largest rebound speed)"))
+
+
+def instructions(lead: list, tension: dict | None) -> list[str]:
+    """One line per step: ``add 2.0 g at 12 o'clock (67.6 cm from the butt)``; the tension last."""
+    steps = [f"add {item['grams']:.1f} g {item['label']} ({item['from_butt_cm']:.1f} cm from the butt)"
+             for item in lead if item["grams"] > 0]
+    if not steps:
+        steps.append("add no lead")
+    if tension is not None:
+        was = f"{tension['baseline_lb']:.1f} lb"
+        steps.append(f"string at {tension['lb']:.1f} lb (the model's baseline: {was})")
+    return steps
+
+
+def one_line(lead: list, tension: dict | None) -> str:
+    """The whole recipe in one sentence."""
+    return "; ".join(instructions(lead, tension)).capitalize()
+
+
+def _cell(value, digits: int) -> str:
+    return "–" if value is None else f"{value:.{digits}f}"
+
+
+def spec_table(columns: list[tuple[str, dict]], change_from: int = 0) -> list[str]:
+    """Markdown rows of spec sheets side by side, with the last minus column ``change_from``."""
+    head = " | ".join(label for label, _ in columns)
+    rows = [f"| quantity | {head} | change |", "|---|" + "---:|" * (len(columns) + 1)]
+    for key, label, unit, digits in SPEC_ROWS:
+        cells = [sheet.get(key) for _, sheet in columns]
+        a, b = cells[change_from], cells[-1]
+        change = "–" if a is None or b is None else f"{b - a:+.{digits}f}"
+        rows.append(f"| {label} [{unit}] | " + " | ".join(_cell(c, digits) for c in cells) + f" | {change} |")
+    return rows
+
+
+def spots_table(columns: list[tuple[str, dict]], change_from: int = 0, formulation: str = "reciprocal") -> list[str]:
+    """Markdown rows of the three sweet spots [cm from the tip] side by side, with how far they moved.
+
+    With the ``paper`` formulation the power sweet spot is left out: its rebound speeds are not
+    physical (the spec sheet's messages say why).
+    """
+    head = " | ".join(label for label, _ in columns)
+    rows = [f"| sweet spot [cm from the tip] | {head} | moved |", "|---|" + "---:|" * (len(columns) + 1)]
+    for key, label in SPOT_ROWS:
+        if key == "power" and formulation == "paper":
+            continue
+        cells = [sheet["sweet_spots"][key]["from_tip_cm"] for _, sheet in columns]
+        a, b = cells[change_from], cells[-1]
+        moved = "–" if a is None or b is None else f"{b - a:+.1f}"
+        rows.append(f"| {label} | " + " | ".join(_cell(c, 1) for c in cells) + f" | {moved} |")
+    return rows
+
+
+def notes(sheet: dict) -> list[str]:
+    """The spec sheet's own messages (what a number means or why it is missing), as bullets."""
+    return [f"- {m}" for m in sheet.get("messages", [])]
+
+
+def recipe_markdown(title: str, lead: list, tension: dict | None, before: dict, after: dict,
+                    verdict: list[str], made: list[str], formulation: str) -> str:
+    """recipe.md: the steps, the spec sheet and sweet spots before and after, the verification, provenance."""
+    lines = [f"# Recipe: {title}", "", "## What to do", ""]
+    lines += [f"{i}. {step}" for i, step in enumerate(instructions(lead, tension), 1)]
+    total = sum(item["grams"] for item in lead)
+    if lead:
+        cont = ", ".join(f"{item['optimum_g']:.2f} g {item['label']}" for item in lead)
+        lines += ["", f"Lead in all: {total:.1f} g. Before rounding to the bench's resolution the optimum was: "
+                  f"{cont}" + (f"; {tension['optimum_lb']:.2f} lb." if tension else ".")]
+    columns = [("before", before), ("after", after)]
+    lines += ["", "## Spec sheet before and after", "", *spec_table(columns),
+              "", "## The three sweet spots", "", *spots_table(columns, 0, formulation), "", *notes(after),
+              "", "## Verified", "", *verdict, "", "## How this was made", "", *made, ""]
+    return "\n".join(lines)
+
+
+def verdict_lines(objective_name: str, baseline: float | None, continuous: float | None, rounded: float | None,
+                  unit: str, constraints: list[dict], failure: str = "") -> list[str]:
+    """The rounded recipe's verification in words."""
+    if rounded is None:
+        return [f"The rounded recipe could not be verified: {failure}"]
+    lines = [f"Objective {objective_name} (verified, {unit}): baseline {fmt(baseline)}, optimum {fmt(continuous)}, "
+             f"rounded recipe {fmt(rounded)}."]
+    bad = [c["name"] for c in constraints if not c["holds"]]
+    if bad:
+        lines.append(f"The rounded recipe VIOLATES: {', '.join(bad)} (see result.json recipe.verified).")
+    else:
+        lines.append("The rounded recipe holds every constraint of the design problem.")
+    for c in constraints:
+        if not c["name"].startswith("bounds_"):
+            lines.append(f"- {c['name']}: {fmt(c['value'])} {c['unit']} (bound {c['bound']}) "
+                         f"{'holds' if c['holds'] else 'VIOLATED'}")
+    return lines

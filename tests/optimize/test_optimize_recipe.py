@@ -1,0 +1,126 @@
+"""Customisation solves and their recipes: lead and tension as design variables, spec-sheet
+constraints, rounding, re-verification and the customised config."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from racketopt.analysis import peak_to_peak_at
+from racketopt.cli import main
+from racketopt.config import load, loads
+from racketopt.config.customise import params_of_design
+from racketopt.config.racket import mass_properties
+from racketopt.optimize import solve
+from racketopt.optimize.recipe import make_recipe, rounded_values
+from racketopt.optimize.verification import verify
+
+ROOT = Path(__file__).resolve().parents[2]
+PURE_DRIVE = ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml"
+
+
+def _problem(variables: dict, constraints: dict | None = None, objective=None, **solver) -> str:
+    data = yaml.safe_load(PURE_DRIVE.read_text())
+    data["model"].pop("ball_restitution")
+    data["model"]["contact"] = "linear"
+    data["name"] = "small_customisation"
+    data["simulation"] = {"window": 0.005, "rtol": 1e-7, "atol": 1e-9}
+    data["sweep"] = {"points": 41}
+    data["design"] = {"variables": variables, "objective": objective or {"name": "min_peak", "p": 0.05},
+                      "constraints": constraints or {},
+                      "solver": {"starts": 1, "samples": 120, "verify_refine": 1, **solver}}
+    return yaml.safe_dump(data)
+
+
+SMALL = _problem({"lead_g": {"12_oclock": [0, 6], "butt_cap": [0, 6]}, "string_tension_lb": [48, 62]},
+                 {"lead_total_g": {"max": 7.3}, "spec": {"swingweight_kgcm2": {"max": 325}}})
+
+
+def quiet(*_a):
+    pass
+
+
+@pytest.fixture(scope="module")
+def small_result():
+    return solve(loads(SMALL, "small.yaml"), log=quiet)
+
+
+def test_a_customisation_solve_is_verified_and_keeps_its_constraints(small_result):
+    r = small_result
+    assert r.status == "optimal", r.message
+    values = r.values
+    assert set(values) == {"lead_g.12_oclock", "lead_g.butt_cap", "string_tension_lb"}
+    assert sum(v for n, v in values.items() if n.startswith("lead_g.")) <= 7.3 + 1e-4
+    props = mass_properties(r.optimum, r.cfg.racket.geometry)
+    assert props.inertia_about(0.1) * 1e4 <= 325 * (1 + 1e-3)
+    # the optimum is the lumped racket of its lead and tension
+    assert r.optimum == params_of_design(r.cfg, values)
+
+
+def test_the_optimum_beats_a_scan_of_the_recipes_nearby(small_result):
+    """A dense scan of the feasible designs around the optimum finds nothing quieter at p*."""
+    r = small_result
+    cfg = r.cfg
+    best = peak_to_peak_at(r.optimum, [0.05], cfg.spec, cfg.settings)[0]
+    rng = np.random.default_rng(3)
+    quieter = 0
+    for _ in range(25):
+        trial = {n: float(np.clip(v + rng.normal(0, 0.6 if n.startswith("lead") else 1.5),
+                                  *next((x.lower, x.upper) for x in cfg.design.variables if x.name == n)))
+                 for n, v in r.values.items()}
+        lead = trial["lead_g.12_oclock"] + trial["lead_g.butt_cap"]
+        params = params_of_design(cfg, trial)
+        if lead > 7.3 or mass_properties(params, cfg.racket.geometry).inertia_about(0.1) * 1e4 > 325:
+            continue
+        quieter += peak_to_peak_at(params, [0.05], cfg.spec, cfg.settings)[0] < best * (1 - 1e-3)
+    assert quieter == 0
+
+
+def test_the_recipe_is_rounded_within_bounds_and_budget_and_verified_again(small_result):
+    r = small_result
+    recipe = make_recipe(r.cfg, r.values, r.baseline_verified.sweet_spot.level)
+    grams = [item["grams"] for item in recipe.lead]
+    assert all(abs(g / 0.5 - round(g / 0.5)) < 1e-9 for g in grams)
+    assert sum(grams) <= 7.3
+    assert recipe.tension["lb"] % 0.5 == pytest.approx(0.0, abs=1e-9)
+    # re-verified on the rounded design: an independent verification of the same design agrees
+    again = verify(r.cfg, params_of_design(r.cfg, recipe.values), r.baseline_verified.sweet_spot.level,
+                   recipe.values)
+    assert recipe.verified.objective == pytest.approx(again.objective, rel=1e-9)
+    assert recipe.params == params_of_design(r.cfg, recipe.values)
+    # and its mass is the baseline's plus the rounded lead, by the spec sheet
+    assert recipe.spec_after["mass_g"] == pytest.approx(recipe.spec_before["mass_g"] + sum(grams), abs=1e-6)
+
+
+def test_rounding_respects_the_lead_budget():
+    cfg = loads(_problem({"lead_g": {"12_oclock": [0, 6], "butt_cap": [0, 6]}},
+                         {"lead_total_g": {"max": 10}}), "r.yaml")
+    out = rounded_values(cfg, {"lead_g.12_oclock": 2.26, "lead_g.butt_cap": 7.74 - 2.0})
+    assert out == {"lead_g.12_oclock": 2.5, "lead_g.butt_cap": 5.5}
+    out = rounded_values(cfg, {"lead_g.12_oclock": 4.26, "lead_g.butt_cap": 5.74})
+    assert sum(out.values()) <= 10 and out["lead_g.12_oclock"] in (4.0, 4.5)
+
+
+def test_solve_writes_the_recipe_and_a_customised_config(tmp_path, capsys):
+    path = tmp_path / "small.yaml"
+    path.write_text(SMALL)
+    out = tmp_path / "out"
+    assert main(["solve", str(path), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "recipe (rounded, re-verified): Add" in printed
+    result = json.loads((out / "result.json").read_text())
+    recipe = result["recipe"]
+    assert recipe["verified"]["feasible"] is True
+    text = (out / "recipe.md").read_text()
+    assert "## What to do" in text and "string at" in text and "| swingweight [kg cm²] |" in text
+    customised = load(out / "customised.yaml")
+    assert customised.racket.spec is None
+    assert customised.params.as_dict() == pytest.approx(recipe["params"], rel=1e-12)
+    assert main(["validate", str(out / "customised.yaml")]) == 0
+    assert main(["spec", str(out / "customised.yaml"), "--json"]) == 0
+    props = mass_properties(customised.params, customised.racket.geometry)
+    assert props.mass * 1000 == pytest.approx(318 + recipe["lead_total_g"], abs=1e-6)
