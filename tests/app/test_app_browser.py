@@ -35,10 +35,9 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-@pytest.fixture(scope="module")
-def server():
+def _serve(config: Path):
     port = _free_port()
-    proc = subprocess.Popen([sys.executable, "-m", "racketopt", "explore", str(ROOT / "configs" / "min_peak.yaml"),
+    proc = subprocess.Popen([sys.executable, "-m", "racketopt", "explore", str(config),
                              "--port", str(port), "--no-browser"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             text=True, cwd=ROOT)
     deadline = time.time() + 60
@@ -59,14 +58,38 @@ def server():
 
 
 @pytest.fixture(scope="module")
-def page(server):
+def server():
+    yield from _serve(ROOT / "configs" / "min_peak.yaml")
+
+
+@pytest.fixture(scope="module")
+def browser():
     with sync_api.sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        page = browser.new_page(viewport={"width": 1250, "height": 1400})
-        page.goto(server)
-        page.wait_for_selector("#spot", timeout=60_000)
-        yield page
+        yield browser
         browser.close()
+
+
+def _open(browser, url):
+    page = browser.new_page(viewport={"width": 1250, "height": 1400})
+    page.goto(url)
+    page.wait_for_selector("#spot", timeout=60_000)
+    yield page
+    page.close()
+
+
+@pytest.fixture(scope="module")
+def page(browser, server):
+    yield from _open(browser, server)
+
+
+RACKET = ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml"
+
+
+@pytest.fixture(scope="module")
+def racket_page(browser):
+    for url in _serve(RACKET):
+        yield from _open(browser, url)
 
 
 def _spot(page) -> str:
@@ -158,3 +181,49 @@ def test_screenshot_for_the_readme(page):
     if out is None:
         pytest.skip("set RACKETOPT_SCREENSHOT=PATH to write a screenshot")
     page.screenshot(path=str(out), full_page=True)
+
+
+def _number(page, label: str) -> tuple[float, float]:
+    """(baseline, current) of a row of the key-numbers table."""
+    cells = page.locator(f"tr:has(td:text-is('{label}')) td").all_inner_texts()
+    return float(cells[1].replace(",", "")), float(cells[2].replace(",", ""))
+
+
+def test_lead_tape_changes_the_spec_sheet_as_the_parallel_axis_theorem_says(racket_page, tmp_path):
+    import racketopt as ro
+    from racketopt.config.customise import standard_positions
+
+    page = racket_page
+    base_sw, _ = _number(page, "swingweight")
+    before = _spot(page)
+    entry = page.locator(".entry-lead_g-12_oclock input")
+    entry.fill("5")
+    entry.press("Enter")
+    _wait_change(page, lambda: _spot(page), before)
+    cfg = ro.load_config(RACKET)
+    x = standard_positions(cfg.racket)["12_oclock"].from_butt
+    _, sw = _number(page, "swingweight")
+    assert sw == pytest.approx(base_sw + 5e-3 * (x - 0.10) ** 2 * 1e4, abs=0.01)  # shown to 5 digits
+    assert _number(page, "lead added")[1] == pytest.approx(5.0)
+    # a negative mass is a message beside the knob; the views stay
+    settled = _settle(page)
+    entry.fill("-2")
+    entry.press("Enter")
+    page.locator(".note-lead_g-12_oclock .msg").wait_for(timeout=30_000)
+    assert "must be 0 to 100 g" in page.locator(".note-lead_g-12_oclock .msg").inner_text()
+    assert _spot(page) == settled
+    # saved, the customised racket validates and carries the lead
+    target = tmp_path / "leaded.yaml"
+    page.locator(".save-path input").fill(str(target))
+    page.locator(".save-path input").press("Enter")
+    page.get_by_role("button", name="save as config").click()
+    deadline = time.time() + 30
+    while time.time() < deadline and not target.exists():
+        page.wait_for_timeout(100)
+    proc = subprocess.run([sys.executable, "-m", "racketopt", "validate", str(target)], capture_output=True,
+                          text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    saved = ro.load_config(target)
+    from racketopt.config.racket import mass_properties
+
+    assert mass_properties(saved.params, saved.racket.geometry).mass == pytest.approx(0.318 + 0.005, rel=1e-9)

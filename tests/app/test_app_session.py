@@ -78,3 +78,37 @@ def test_a_racket_config_is_shown_in_cm_from_the_tip(tmp_path):
     assert numbers["mass"] == pytest.approx(318) and numbers["swingweight"] == pytest.approx(320)
     ok, _ = s.change({"racket.spec.swingweight_kgcm2": 100})  # below m (b - 10 cm)^2: no racket has it
     assert not ok and s.current_views is v
+
+
+def test_lead_and_tension_change_the_lumped_racket_and_a_save_keeps_them(tmp_path):
+    from racketopt.config.customise import params_of_design, standard_positions
+    from racketopt.config.racket import mass_properties
+
+    s = ExplorerSession.from_path(ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml")
+    knobs = s.customisation_knobs()
+    assert knobs["lead_g.12_oclock"] == 0.0 and knobs["string_tension_lb"] == pytest.approx(55.0)
+    assert s.set_custom("lead_g.butt_cap", 4.0) == (True, "")
+    assert s.set_custom("string_tension_lb", 50.0) == (True, "")
+    rows = {label: (b, c) for label, b, c, _u in s.number_rows()}
+    x = standard_positions(s.current.racket)["butt_cap"].from_butt
+    assert rows["mass"][1] == pytest.approx(rows["mass"][0] + 4.0)
+    assert rows["swingweight"][1] == pytest.approx(rows["swingweight"][0] + 4e-3 * (x - 0.1) ** 2 * 1e4, rel=1e-9)
+    assert rows["string tension"][1] == pytest.approx(50.0)
+    expected = params_of_design(s.baseline, {"lead_g.butt_cap": 4.0, "string_tension_lb": 50.0})
+    assert s.effective().params == expected
+    # bad values are messages; the design stays
+    ok, message = s.set_custom("lead_g.butt_cap", "heavy")
+    assert not ok and "must be a number" in message
+    assert s.effective().params == expected
+    saved = ro.load_config(s.save(tmp_path / "leaded.yaml"))
+    assert mass_properties(saved.params, saved.racket.geometry).mass == pytest.approx(0.322, rel=1e-9)
+    s.reset()
+    assert s.custom == {} and s.effective().params == s.baseline.params
+
+
+def test_an_optimum_with_lead_is_loaded_into_the_knobs():
+    s = ExplorerSession.from_path(ROOT / "configs" / "customise" / "pure_drive_lead.yaml")
+    ok, _ = s.load_design({"lead_g.12_oclock": 2.0, "lead_g.butt_cap": 8.0, "string_tension_lb": 48.0})
+    assert ok
+    assert s.customisation_knobs()["lead_g.butt_cap"] == 8.0
+    assert s.customisation_knobs()["string_tension_lb"] == 48.0

@@ -20,7 +20,8 @@ from ..config.params import PARAM_NAMES
 from ..config.racket import DETERMINED
 from ..config.spec import CONTACTS, FORMULATIONS
 from ..units import fmt
-from .session import RANGES, ExplorerSession, Views, parameter_label
+from ..config.customise import LEAD_PREFIX, TENSION, lead_positions
+from .session import LEAD_RANGE_G, RANGES, TENSION_RANGE_LB, ExplorerSession, Views, parameter_label
 
 #: Spec-sheet knobs of a racket given by its spec sheet: (key under racket.spec, label).
 SPEC_KNOBS = (("mass_g", "mass [g]"), ("balance_cm", "balance [cm from the butt]"),
@@ -84,15 +85,23 @@ class ExplorerPage:
             data[f"m{i}"] = v.shapes[i] if i < len(v.shapes) else np.zeros_like(v.rod)
         return data
 
-    def _knob(self, name: str):
-        lo, hi = RANGES[name]
-        value = self.session.knobs()[name]
+    def _knob_value(self, name: str) -> float:
+        return {**self.session.knobs(), **self.session.customisation_knobs()}[name]
+
+    def _knob(self, name: str, label: str | None = None):
+        """A slider with a typed entry and a message line; lead and tension knobs step in 0.1 g / 0.5 lb."""
+        custom = name.startswith(LEAD_PREFIX) or name == TENSION
+        lo, hi = LEAD_RANGE_G if name.startswith(LEAD_PREFIX) else TENSION_RANGE_LB if custom else RANGES[name]
+        value = self._knob_value(name)
         lo, hi = min(lo, value), max(hi, value)
-        slider = Slider(start=lo, end=hi, value=value, step=(hi - lo) / 400, title=parameter_label(name),
-                        format="0[.]0000", width=330, name=f"slider_{name}", css_classes=[f"knob-{name}"])
-        entry = TextInput(value=f"{value:.6g}", width=110, name=f"entry_{name}", css_classes=[f"entry-{name}"])
+        step = (0.5 if name == TENSION else 0.1) if custom else (hi - lo) / 400
+        slider = Slider(start=lo, end=hi, value=value, step=step, title=label or parameter_label(name),
+                        format="0[.]0" if custom else "0[.]0000", width=330, name=f"slider_{name}",
+                        css_classes=[f"knob-{name.replace('.', '-')}"])
+        css = name.replace(".", "-")
+        entry = TextInput(value=f"{value:.6g}", width=110, name=f"entry_{name}", css_classes=[f"entry-{css}"])
         note = Div(text="", name=f"note_{name}", styles={"color": "#b00020", "font-size": "90%"}, width=330,
-                   height=18, css_classes=[f"note-{name}"])
+                   height=18, css_classes=[f"note-{css}"])
         slider.on_change("value_throttled", lambda _a, _o, new, n=name: self._set(n, new))
         entry.on_change("value", lambda _a, _o, new, n=name: self._set(n, new))
         self.knob_widgets[name] = (slider, entry, note)
@@ -116,16 +125,22 @@ class ExplorerPage:
                     entry = TextInput(title=label, value=str(spec_raw[key]), width=200, name=f"spec_{key}")
                     entry.on_change("value", lambda _a, _o, new, k=key: self._apply({f"racket.spec.{k}": new}, None))
                     knobs.append(entry)
-            if cfg.racket.tension_lb is not None:
-                tension = TextInput(title="string tension [lb]", value=str(cfg.racket.tension_lb), width=200,
-                                    name="spec_tension")
-                tension.on_change("value", lambda _a, _o, new: self._apply({"racket.string_tension_lb": new}, None))
-                knobs.append(tension)
             knobs.append(Div(text="<h3>Not set by the spec sheet</h3>"))
             knobs += [self._knob(n) for n in PARAM_NAMES if n not in DETERMINED]
         else:
             knobs.append(Div(text="<h3>Lumped parameters</h3>"))
             knobs += [self._knob(n) for n in PARAM_NAMES]
+        if cfg.racket is not None:
+            knobs.append(Div(text="<h3>Lead tape and strings</h3><p>grams added at each place (cm from the butt); "
+                              "the lumped masses follow by the parallel-axis theorem</p>"))
+            positions = lead_positions(cfg.racket)
+            for name in self.session.customisation_knobs():
+                if name == TENSION:
+                    label = "string tension [lb]"
+                else:
+                    where = positions[name[len(LEAD_PREFIX):]]
+                    label = f"lead {where.label} ({where.from_butt * 100:.1f} cm) [g]"
+                knobs.append(self._knob(name, label))
         reset = Button(label="back to the baseline", name="reset")
         reset.on_click(self._reset)
         knobs += [reset, self.message]
@@ -215,7 +230,9 @@ class ExplorerPage:
             self._apply(None, name, value)
 
     def _apply(self, changes: dict | None, name: str | None, value=None):
-        if name is not None:
+        if name is not None and (name.startswith(LEAD_PREFIX) or name == TENSION):
+            ok, message = self.session.set_custom(name, value)
+        elif name is not None:
             ok, message = self.session.set_parameter(name, value)
         else:
             ok, message = self.session.change(changes)
@@ -257,7 +274,7 @@ class ExplorerPage:
         self.point_line.location = float(self.session.axis_of(self.session.current, [v.impact_point])[0][0])
         self.sweet_text.text = self._spot_text(v)
         self.numbers.text = _numbers_html(self.session.number_rows())
-        knobs = self.session.knobs()
+        knobs = {**self.session.knobs(), **self.session.customisation_knobs()}
         self._refreshing = True
         try:
             for name, (slider, entry, _note) in self.knob_widgets.items():
@@ -308,7 +325,7 @@ class ExplorerPage:
         if result is None:
             self.solve_note.text = f"<span style='color:#b00020'>the solve failed: {error}</span>"
             return
-        values = {v.name: getattr(result.optimum, v.name) for v in result.cfg.design.variables}
+        values = dict(result.values)
         ok, message = self.session.load_design(values)
         self.solve_note.text = (f"{result.status}: objective {fmt(result.optimum_verified.objective if result.optimum_verified else None, 5)}"
                                 f" (baseline {fmt(result.baseline_verified.objective if result.baseline_verified else None, 5)}); "

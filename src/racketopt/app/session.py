@@ -12,6 +12,7 @@ config places the model on a racket).
 from __future__ import annotations
 
 import copy
+import dataclasses
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,6 +25,8 @@ from ..analysis.modal import free_racket_frequencies, modes
 from ..analysis.spectra import spectrum
 from ..analysis.sweetspot import curve_for_config
 from ..config import Config, from_dict, load, loads
+from ..config.customise import LEAD_PREFIX, TENSION, lead_positions, params_of_design, variable_baseline
+from ..config.derived import config_text, derived_config
 from ..config.params import PARAM_NAMES
 from ..config.racket import default_geometry, mass_properties
 from ..errors import ConfigError, IntegrationError, ParameterError
@@ -41,6 +44,9 @@ RANGES: dict[str, tuple[float, float]] = {
     "m1": (0.02, 0.1), "m2": (0.03, 0.5), "m3": (0.03, 0.6), "I": (0.001, 0.08), "k1": (5e3, 2.5e5),
     "k2": (2e4, 1.5e6), "k3": (5e3, 5e5), "c": (0.0, 100.0), "l1": (0.08, 0.3), "l2": (0.08, 0.3),
     "v0": (5.0, 60.0)}
+#: Slider ranges of the customisation knobs: lead per position [g] and the string tension [lb].
+LEAD_RANGE_G = (0.0, 20.0)
+TENSION_RANGE_LB = (30.0, 75.0)
 
 
 @dataclass(frozen=True)
@@ -126,6 +132,8 @@ class ExplorerSession:
     def __init__(self, cfg: Config):
         self.baseline = cfg
         self.current = cfg
+        #: Lead [g] by ``lead_g.<position>`` and the tension [lb] on top of the current config.
+        self.custom: dict[str, float] = {}
         self.impact_point = float(cfg.p if cfg.design is None or cfg.design.objective.p is None
                                   else cfg.design.objective.p)
         self.baseline_views = self.views(cfg)
@@ -139,8 +147,54 @@ class ExplorerSession:
     # ------------------------------------------------------------------- changes
 
     def knobs(self) -> dict[str, float]:
-        """Current value of every model parameter [SI]."""
+        """Current value of every model parameter [SI], before lead and tension."""
         return self.current.params.as_dict()
+
+    def customisation_knobs(self) -> dict[str, float]:
+        """Lead [g] at every position and the tension [lb] of the current design (racket configs only)."""
+        if self.current.racket is None:
+            return {}
+        out = {LEAD_PREFIX + n: self.custom.get(LEAD_PREFIX + n, 0.0) for n in lead_positions(self.current.racket)}
+        out[TENSION] = self.custom.get(TENSION, variable_baseline(self.current, TENSION))
+        return out
+
+    def effective(self, cfg: Config | None = None) -> Config:
+        """The config with the lead and the tension applied to its lumped parameters."""
+        cfg = cfg or self.current
+        if not self.custom or cfg.racket is None:
+            return cfg
+        key = (id(cfg), tuple(sorted(self.custom.items())))
+        cached = getattr(self, "_effective_cache", None)
+        if cached is None or cached[0] != key:  # the same object while only the impact point moves
+            self._effective_cache = (key, dataclasses.replace(cfg, params=params_of_design(cfg, self.custom)))
+        return self._effective_cache[1]
+
+    def set_custom(self, name: str, value) -> tuple[bool, str]:
+        """Set the lead [g] at a position (``lead_g.<position>``) or the tension [lb] (validated)."""
+        if self.current.racket is None:
+            return False, "lead and tension need a racket section (the frame's geometry and strings)"
+        if name not in self.customisation_knobs():
+            return False, f"{name}: not a lead position or the tension"
+        try:
+            value = float(value)
+        except (TypeError, ValueError):
+            return False, f"{name}: must be a number (got {value!r})"
+        lo, hi = (10.0, 100.0) if name == TENSION else (0.0, 100.0)
+        if not lo <= value <= hi:
+            unit = "lb" if name == TENSION else "g"
+            return False, f"{name}: must be {lo:g} to {hi:g} {unit} (got {value:g})"
+        before = self.custom
+        self.custom = {**self.custom, name: value}
+        try:
+            views = self.views(self.effective())
+        except ParameterError as exc:
+            self.custom = before
+            return False, f"{name}: this much lead leaves the model without a valid racket ({exc})"
+        except IntegrationError as exc:
+            self.custom = before
+            return False, f"this design cannot be simulated: {exc}"
+        self.current_views = views
+        return True, ""
 
     def change(self, changes: dict) -> tuple[bool, str]:
         """Apply dotted-key changes (``model.params.k1: 5e4``; None removes a key) if they validate.
@@ -158,7 +212,7 @@ class ExplorerSession:
                 _set(raw, key, value)
         try:
             cfg = from_dict(raw, source=self.baseline.source, name=self.baseline.name)
-            views = self.views(cfg)
+            views = self.views(self.effective(cfg))
         except (ConfigError, ParameterError) as exc:
             return False, str(exc).replace(f"{self.baseline.source}: ", "")
         except IntegrationError as exc:
@@ -181,18 +235,25 @@ class ExplorerSession:
         lo, hi = self.current.params.rod_range
         self.impact_point = float(min(max(p, lo), hi))
         try:
-            self.current_views = self.views(self.current)
+            self.current_views = self.views(self.effective())
         except IntegrationError as exc:
             return False, str(exc)
         return True, ""
 
     def reset(self) -> None:
-        """Back to the baseline design."""
-        self.current, self.current_views = self.baseline, self.baseline_views
+        """Back to the baseline design (no lead, the baseline tension)."""
+        self.current, self.current_views, self.custom = self.baseline, self.baseline_views, {}
 
     def load_design(self, values: dict[str, float]) -> tuple[bool, str]:
-        """Load parameter values (e.g. an optimum) into the current design."""
-        return self.change({f"model.params.{k}": float(v) for k, v in values.items()})
+        """Load design-variable values (e.g. an optimum: parameters, lead, tension) into the current design."""
+        lumped = {k: v for k, v in values.items() if not (k.startswith(LEAD_PREFIX) or k == TENSION)}
+        custom = {k: float(v) for k, v in values.items() if k not in lumped}
+        before = self.custom
+        self.custom = {**self.custom, **custom}
+        ok, message = self.change({f"model.params.{k}": float(v) for k, v in lumped.items()})
+        if not ok:
+            self.custom = before
+        return ok, message
 
     # ------------------------------------------------------------------- views
 
@@ -243,6 +304,9 @@ class ExplorerSession:
         numbers["mass"] = (mp.mass * 1000, "g")
         numbers["balance"] = (mp.balance * 100, "cm from the butt")
         numbers["swingweight"] = (mp.inertia_about(0.1) * 1e4, "kg cm²")
+        if cfg.racket is not None:
+            numbers["lead added"] = (sum(v for k, v in self.custom.items() if k.startswith(LEAD_PREFIX)), "g")
+            numbers["string tension"] = (variable_baseline(cfg, TENSION), "lb")
         keep = sp.frequency <= SPECTRUM_MAX_HZ
         every = max(1, imp.t.size // ALPHA_SAMPLES)
         return Views(curve.p, curve.peak_to_peak, curve.sweet_spot, curve.min_peak_to_peak, curve.width, axis,
@@ -258,7 +322,22 @@ class ExplorerSession:
         return [(k, base.get(k, (float("nan"), ""))[0], v, unit) for k, (v, unit) in cur.items()]
 
     def config_text(self) -> str:
-        """The current design as a config file (YAML) that every command accepts."""
+        """The current design as a config file (YAML) that every command accepts.
+
+        With lead or a changed tension it is the customised racket (lumped parameters with the
+        lead and tension in them, the frame's geometry spelled out, as ``solve`` writes
+        ``customised.yaml``).
+        """
+        if self.custom:
+            eff = self.effective()
+            lead = {k[len(LEAD_PREFIX):]: v for k, v in self.custom.items() if k.startswith(LEAD_PREFIX) and v}
+            tension = self.custom.get(TENSION)
+            what = ", ".join(f"{v:g} g at {k}" for k, v in lead.items()) or "no lead"
+            data = derived_config(self.current, eff.params, tension, f"{self.baseline.name}_explored",
+                                  f"{self.baseline.name} explored: {what}"
+                                  + (f", strung at {tension:g} lb" if tension else ""))
+            steps = [f"  {v:g} g at {k}" for k, v in lead.items()] + ([f"  strung at {tension:g} lb"] if tension else [])
+            return config_text(data, [f"saved by racketopt explore from {self.baseline.source}, with:", *steps])
         raw = copy.deepcopy(self.current.raw)
         raw.setdefault("model", {})["params"] = {
             **(raw.get("model", {}).get("params") or {}),
