@@ -20,8 +20,8 @@ DOCUMENTED = {
 }
 
 #: Every command of the README's command table.
-README_COMMANDS = ("simulate", "sweep", "modes", "spec", "solve", "report", "batch", "fit", "reproduce", "validate",
-                   "explore")
+README_COMMANDS = ("simulate", "sweep", "modes", "spec", "compare", "solve", "pareto", "match", "report", "batch",
+                   "fit", "reproduce", "validate", "explore")
 
 
 @pytest.mark.parametrize("name", ro.__all__)

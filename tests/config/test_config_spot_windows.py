@@ -76,3 +76,28 @@ def test_bad_kinds_and_windows_name_the_line_and_key(case):
     assert info.value.key == key, str(info.value)
     assert info.value.line == line, str(info.value)
     assert str(info.value).startswith(f"bad.yaml:{line}: {key}: ")
+
+
+def test_a_window_in_cm_from_the_tip_is_the_window_in_m_on_the_frame():
+    import yaml
+    from pathlib import Path
+
+    from racketopt.config import ConfigError, loads
+
+    root = Path(__file__).resolve().parents[2]
+    data = yaml.safe_load((root / "configs" / "rackets" / "babolat_pure_drive_2021.yaml").read_text())
+    data["design"] = {"variables": {"k2": [1e5, 4e5]}, "objective": {"name": "min_peak", "p": 0.0},
+                      "constraints": {"sweet_spot_window": [{"kind": "vibration", "from_tip_cm": 20.0,
+                                                             "within_cm": 2.0}]}}
+    cfg = loads(yaml.safe_dump(data))
+    w = cfg.design.constraints.sweet_spot_windows[0]
+    g = cfg.racket.geometry
+    assert float(g.from_tip(w.p)) * 100 == pytest.approx(20.0) and w.within == pytest.approx(0.02)
+    data["design"]["constraints"]["sweet_spot_window"][0]["from_tip_cm"] = 69.0
+    with pytest.raises(ConfigError, match=r"sweet_spot_window\[0\]\.from_tip_cm"):
+        loads(yaml.safe_dump(data))
+    data.pop("racket")
+    data["model"]["params"] = {"v0": 25.0}
+    data["design"]["constraints"]["sweet_spot_window"][0]["from_tip_cm"] = 20.0
+    with pytest.raises(ConfigError, match="need a racket section"):
+        loads(yaml.safe_dump(data))

@@ -1,13 +1,18 @@
-"""Where a player hits: the sweet-spot curve averaged over a distribution of impact points."""
+"""Where a player hits: the sweet-spot curve averaged over a distribution of impact points.
+
+The report's robust view. It is the general quadrature of :mod:`racketopt.analysis.hits`
+applied to a curve that is already computed: the curve is interpolated linearly at the
+nodes of a fine composite-Simpson rule (``racketopt compare`` simulates its nodes instead).
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
+from .hits import expected, normal_rule, percentile
 from .sweetspot import SweetSpot
 
-
-#: Points of the fine grid of :func:`impact_distribution_stats`.
+#: Nodes of the composite-Simpson rule of :func:`impact_distribution_stats` (odd).
 DISTRIBUTION_GRID = 20001
 
 
@@ -15,9 +20,10 @@ def impact_distribution_stats(curve: SweetSpot, mean: float, std: float, lo: flo
     """Expected and 90th-percentile first peak-to-peak when the impact point is random.
 
     The impact point is normal(``mean``, ``std``) truncated to ``[lo, hi]`` (the rod) [m];
-    the curve is linearly interpolated on a fine grid of ``[lo, hi]`` and integrated with
-    trapezoidal weights times the truncated-normal density. The percentile is read off the
-    weighted distribution function of the interpolated values.
+    the curve is linearly interpolated at :data:`DISTRIBUTION_GRID` composite-Simpson nodes
+    of ``[lo, hi]`` weighted by the truncated-normal density
+    (:func:`racketopt.analysis.hits.normal_rule`); the percentile is read off the weighted
+    distribution function of the interpolated values (:func:`racketopt.analysis.hits.percentile`).
 
     Parameters
     ----------
@@ -42,18 +48,10 @@ def impact_distribution_stats(curve: SweetSpot, mean: float, std: float, lo: flo
     span = hi - lo
     if lo < p[0] - 1e-9 * span or hi > p[-1] + 1e-9 * span:
         raise ValueError(f"the curve covers [{p[0]:g}, {p[-1]:g}] m, not the interval [{lo:g}, {hi:g}] m")
-    grid = np.linspace(lo, hi, DISTRIBUTION_GRID)
-    f = np.interp(grid, p, values)
-    density = np.exp(-0.5 * ((grid - mean) / std) ** 2)
-    trapezoid = np.full(grid.size, grid[1] - grid[0])
-    trapezoid[[0, -1]] *= 0.5
-    w = density * trapezoid
-    total = w.sum()
-    if not total > 0:
-        raise ValueError(f"the distribution (mean {mean:g} m, std {std:g} m) has no weight on [{lo:g}, {hi:g}] m")
-    w /= total
-    expected = float(np.dot(w, f))
-    order = np.argsort(f, kind="stable")
-    cdf = np.cumsum(w[order]) - 0.5 * w[order]  # mid-point of each value's step
-    p90 = float(np.interp(0.9, cdf, f[order]))
-    return {"expected": expected, "p90": p90}
+    try:
+        rule = normal_rule(mean, std, lo, hi, DISTRIBUTION_GRID)
+    except ValueError:
+        raise ValueError(f"the distribution (mean {mean:g} m, std {std:g} m) has no weight on "
+                         f"[{lo:g}, {hi:g}] m") from None
+    f = np.interp(rule.nodes, p, values)
+    return {"expected": expected(f, [rule]), "p90": percentile(f, [rule], 0.9)}

@@ -111,12 +111,43 @@ def cmd_spec(args) -> int:
     return EXIT_OK
 
 
+def cmd_compare(args) -> int:
+    """Exit codes: 0 every racket compared, 3 some could not be simulated (the files say which),
+    2 bad input (nothing written)."""
+    from ..analysis.compare import compare_rackets, hit_rules
+    from ..config.hits import hits_from_flags, load_hits
+    from ..report.compare import compare_lines, write_compare
+
+    cfgs = [_load(path) for path in args.rackets]
+    flags = {"mean_cm": args.mean_cm, "sd_cm": args.sd_cm, "uniform_cm": args.uniform_cm,
+             "relative_to": args.relative_to, "across_sd_cm": args.across_sd_cm, "speed": args.speed,
+             "speed_sd": args.speed_sd}
+    given = [f"--{k.replace('_', '-')}" for k, v in flags.items() if v is not None]
+    if args.hits and given:
+        raise BadInput(f"give either --hits FILE or the hit flags, not both (got --hits and {', '.join(given)})")
+    if args.points < 3 or args.points % 2 == 0 or args.points > 2001:
+        raise BadInput(f"--points {args.points}: give an odd number from 3 to 2001 (composite Simpson's rule)")
+    hits = load_hits(args.hits) if args.hits else hits_from_flags(**flags)
+    rules = hit_rules(cfgs, hits, args.points)
+    out = _out_dir(args, "compare", hits.name)
+    print(f"comparing {len(cfgs)} racket(s) for the hits of {hits.source}")
+    result = compare_rackets(cfgs, hits, args.points, rules=rules, log=lambda m: print(f"  {m}"))
+    files = write_compare(result, out)
+    print("\n".join(compare_lines(result)))
+    print(f"wrote {out}/{', '.join(files)} ({result.wall_time_s:.1f} s)")
+    return EXIT_OK if not result.failed else EXIT_SOLVER
+
+
 def cmd_solve(args) -> int:
     from ..optimize import solve_and_write
 
     cfg = _load(args.config)
     if cfg.design is None:
         raise BadInput(f"{cfg.source}: design: a solve needs a design section (variables, objective)")
+    if args.report:
+        from ..report.target import check_reportable
+
+        check_reportable(cfg)
     out = _out_dir(args, cfg.name)
     result = solve_and_write(cfg, out)
     if args.report:
@@ -125,6 +156,45 @@ def cmd_solve(args) -> int:
         write_report(cfg, out, result=result)
         print(f"wrote {out}/report.html, report.md, sensitivity.csv")
     return EXIT_OK if result.status == "optimal" else EXIT_SOLVER
+
+
+def cmd_pareto(args) -> int:
+    from ..optimize.pareto_outputs import pareto_and_write
+
+    cfg = _load(args.config)
+    if cfg.pareto is None:
+        raise BadInput(f"{cfg.source}: pareto: the front needs a pareto section (bound, from, to, points) "
+                       "beside the design problem")
+    out = _out_dir(args, cfg.name, "pareto")
+    front = pareto_and_write(cfg, out)
+    return EXIT_OK if len(front.verified()) >= 2 else EXIT_SOLVER
+
+
+def cmd_match(args) -> int:
+    from ..optimize.match_outputs import match_and_write
+
+    reference, target = _load(args.reference), _load(args.target)
+    for cfg, which in ((reference, "REFERENCE"), (target, "TARGET")):
+        if cfg.racket is None:
+            raise BadInput(f"{cfg.source}: racket: {which} needs a racket section (its frame: where lead sits)")
+    positions = [n.strip() for n in args.positions.split(",") if n.strip()]
+    for name, value in (("--max-g", args.max_g), ("--tol-mass-g", args.tol_mass_g),
+                        ("--tol-balance-cm", args.tol_balance_cm), ("--tol-swingweight", args.tol_swingweight),
+                        ("--resolution-g", args.resolution_g)):
+        if not value > 0 or value != value or value == float("inf"):
+            raise BadInput(f"{name}: must be a positive number (got {value})")
+    from ..config.customise import lead_positions
+
+    known = lead_positions(target.racket)
+    bad = [n for n in positions if n not in known]
+    if bad or not positions:
+        raise BadInput(f"--positions: unknown lead position {bad[0] if bad else '(none)'!r} on {target.source} "
+                       f"(known: {', '.join(known)})")
+    out = _out_dir(args, f"{target.name}_matched")
+    tolerances = {"mass_g": args.tol_mass_g, "balance_cm": args.tol_balance_cm,
+                  "swingweight_kgcm2": args.tol_swingweight}
+    result = match_and_write(reference, target, out, positions, args.max_g, tolerances, args.resolution_g)
+    return EXIT_OK if result.status == "matched" else EXIT_SOLVER
 
 
 def cmd_report(args) -> int:
@@ -236,10 +306,46 @@ def _setup_spec(p):
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
 
 
+def _setup_compare(p):
+    p.add_argument("rackets", nargs="+", metavar="RACKET",
+                   help="configs with a racket section (catalogue frames, spec sheets, fitted.yaml with a racket section)")
+    p.add_argument("--hits", help="hit distribution file (YAML, see docs/compare.md); or the flags below")
+    p.add_argument("--mean-cm", type=float, help="mean impact point [cm from the tip, or from the face centre with "
+                   "--relative-to face_centre] (default: each frame's face centre)")
+    p.add_argument("--sd-cm", type=float, help="its standard deviation [cm] (default 3), truncated to the strung face")
+    p.add_argument("--uniform-cm", type=float, nargs=2, metavar=("A", "B"),
+                   help="instead: uniform from A to B [cm from the tip or from the face centre]")
+    p.add_argument("--relative-to", choices=("tip", "face_centre"),
+                   help="where 0 cm is for --mean-cm and --uniform-cm (default tip)")
+    p.add_argument("--across-sd-cm", type=float, help="spread across the face [cm]: recorded only (planar model)")
+    p.add_argument("--speed", type=float, help="ball speed [m/s] (default: each racket's v0); with --speed-sd the mean")
+    p.add_argument("--speed-sd", type=float, help="standard deviation of the ball speed [m/s] (a normal)")
+    p.add_argument("--points", type=int, default=81, help="quadrature nodes along the face (odd; default 81)")
+    p.add_argument("--out", help="output folder (default results/compare/<hits name>)")
+
+
 def _setup_solve(p):
     _config_arg(p)
     p.add_argument("--out", help="output folder (default results/<name>)")
     p.add_argument("--report", action="store_true", help="also write the sensitivity report")
+
+
+def _setup_pareto(p):
+    _config_arg(p)
+    p.add_argument("--out", help="output folder (default results/<name>/pareto)")
+
+
+def _setup_match(p):
+    p.add_argument("reference", help="the racket to match (a config with a racket section)")
+    p.add_argument("target", help="the racket that gets the lead (a config with a racket section)")
+    p.add_argument("--positions", default="12_oclock,3_9_oclock,throat,handle,butt_cap",
+                   help="lead positions on the target, comma-separated (default: %(default)s)")
+    p.add_argument("--max-g", type=float, default=20.0, help="most lead per position [g] (default 20)")
+    p.add_argument("--tol-mass-g", type=float, default=1.0, help="mass tolerance [g] (default 1)")
+    p.add_argument("--tol-balance-cm", type=float, default=0.1, help="balance tolerance [cm] (default 0.1)")
+    p.add_argument("--tol-swingweight", type=float, default=1.0, help="swingweight tolerance [kg cm^2] (default 1)")
+    p.add_argument("--resolution-g", type=float, default=0.5, help="lead is cut to multiples of this [g] (default 0.5)")
+    p.add_argument("--out", help="output folder (default results/<target name>_matched)")
 
 
 def _setup_report(p):
@@ -278,7 +384,13 @@ COMMANDS: tuple[Command, ...] = (
     Command("modes", "natural frequencies, damping and nodes", _setup_modes, cmd_modes),
     Command("spec", "the racket's spec sheet and its three sweet spots (bench units)", _setup_spec,
             cmd_spec),
+    Command("compare", "several rackets side by side for one player's hits (needs racket sections)",
+            _setup_compare, cmd_compare),
     Command("solve", "solve the config's design problem", _setup_solve, cmd_solve),
+    Command("pareto", "the trade-off front of the design's objective against one of its bounds", _setup_pareto,
+            cmd_pareto),
+    Command("match", "the least lead that gives TARGET the mass, balance and swingweight of REFERENCE",
+            _setup_match, cmd_match),
     Command("report", "sensitivity report of a solved design (DIR) or any design (CONFIG)", _setup_report,
             cmd_report),
     Command("batch", "a scripted study of many runs", _setup_batch, cmd_batch),

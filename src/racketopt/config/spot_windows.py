@@ -42,8 +42,19 @@ def spot_kind(tree: Tree, key: str, value: Any, spec: ModelSpec) -> str:
     return kind
 
 
-def parse_spot_windows(tree: Tree, value: Any, spec: ModelSpec, params: Params) -> tuple[SpotWindow, ...]:
-    """``design.constraints.sweet_spot_window``: a list of ``{kind, p, within}`` (m)."""
+def _bench_window(tree: Tree, item: dict, item_key: str, geometry) -> tuple[float, float]:
+    """``{from_tip_cm, within_cm}`` of a racket config as (p, within) [m]."""
+    if geometry is None:
+        raise tree.error(f"{item_key}.from_tip_cm", "cm from the tip need a racket section; give p and within in m")
+    cm = number(tree, f"{item_key}.from_tip_cm", item["from_tip_cm"], minimum=0, maximum=geometry.length * 100)
+    within = number(tree, f"{item_key}.within_cm", item["within_cm"], positive=True)
+    return float(geometry.p_of(geometry.length - cm / 100)), within / 100
+
+
+def parse_spot_windows(tree: Tree, value: Any, spec: ModelSpec, params: Params,
+                       geometry=None) -> tuple[SpotWindow, ...]:
+    """``design.constraints.sweet_spot_window``: a list of ``{kind, p, within}`` (m), or with a
+    racket (``geometry``) ``{kind, from_tip_cm, within_cm}``."""
     key = "design.constraints.sweet_spot_window"
     if not isinstance(value, list) or not value:
         raise tree.error(key, "give a list of {kind: vibration|shock|power, p: M, within: M}")
@@ -58,17 +69,22 @@ def parse_spot_windows(tree: Tree, value: Any, spec: ModelSpec, params: Params) 
         if not isinstance(item, dict):
             raise tree.error(item_key, "give {kind: vibration|shock|power, p: M, within: M}")
         for k in item:
-            if k not in ("kind", "p", "within"):
-                raise tree.error(f"{item_key}.{k}", "unknown key (allowed: kind, p, within)")
-        if set(item) != {"kind", "p", "within"}:
-            raise tree.error(item_key, "needs kind, p and within")
+            if k not in ("kind", "p", "within", "from_tip_cm", "within_cm"):
+                raise tree.error(f"{item_key}.{k}", "unknown key (allowed: kind, p, within; or kind, from_tip_cm, "
+                                 "within_cm)")
+        if set(item) not in ({"kind", "p", "within"}, {"kind", "from_tip_cm", "within_cm"}):
+            raise tree.error(item_key, "needs kind, p and within (m), or kind, from_tip_cm and within_cm")
         kind = spot_kind(tree, f"{item_key}.kind", item["kind"], spec)
-        p = number(tree, f"{item_key}.p", item["p"])
+        if "from_tip_cm" in item:
+            p, within = _bench_window(tree, item, item_key, geometry)
+        else:
+            p = number(tree, f"{item_key}.p", item["p"])
+            within = number(tree, f"{item_key}.within", item["within"], positive=True)
+        where = f"{item_key}.from_tip_cm" if "from_tip_cm" in item else f"{item_key}.p"
         try:
             params.check_impact_point(p, "p")
         except ParameterError as exc:
-            raise tree.error(f"{item_key}.p", str(exc).partition(": ")[2]) from None
-        within = number(tree, f"{item_key}.within", item["within"], positive=True)
+            raise tree.error(where, str(exc).partition(": ")[2]) from None
         outside = max(0.0, (p - within) - lo) + max(0.0, hi - (p + within))
         if outside < MIN_OUTSIDE * (hi - lo):
             raise tree.error(f"{item_key}.within", f"the window [{p - within:g}, {p + within:g}] m leaves "

@@ -70,5 +70,5 @@ def match_and_write(reference, target, out, positions, max_g: float, tolerances:
     for k in MATCHED:
         log(f"  {k:<18} reference {result.reference[k]:8.2f}  matched {result.matched[k]:8.2f}  "
             f"miss {result.miss[k]:+6.2f} (tolerance ±{result.tolerances[k]:g})")
-    log(f"wrote {out}/recipe.md, match.json, matched.yaml")
+    log(f"wrote recipe.md, match.json and matched.yaml to {out}")
     return result

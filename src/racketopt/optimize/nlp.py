@@ -27,7 +27,7 @@ import casadi as ca
 import numpy as np
 
 from ..config.customise import customised, is_customisation, lead_positions, variable_baseline
-from ..config.design import objective_points, reference_point
+from ..config.design import reference_point
 from ..config.params import PARAM_NAMES
 from ..config.schema import Config
 from ..config.settings import SimSettings
@@ -38,6 +38,7 @@ from ..model.equations import N_STATES, OUTPUT_NAMES, STATE_NAMES
 from ..model.frequencies import natural_frequencies_expr
 from ..simulation.integrators import impacts_function
 from ..simulation.numeric import evaluate
+from .robust import measured_points, nlp_objective, nlp_values, robust_nodes, robust_unit_scale
 from .spots import LSE_SHARPNESS, Measures, baseline_scales, check_release, smooth_ptp, spot_constraints, spot_plan
 
 
@@ -72,6 +73,9 @@ class DesignNLP:
         Their values.
     objective_unit_scale : float
         NLP objective x this = objective in its unit.
+    objective_function : casadi.Function or None
+        ``f(x, p)``: the NLP objective of the NLP variables and parameters (for checks of its
+        value and derivatives).
     """
 
     cfg: Config
@@ -91,6 +95,7 @@ class DesignNLP:
     p_names: list[str]
     p_values: np.ndarray
     objective_unit_scale: float
+    objective_function: ca.Function | None = None
 
 
 def settings_for_nlp(cfg: Config) -> SimSettings:
@@ -110,8 +115,11 @@ def nlp_spec(cfg: Config) -> ModelSpec:
     return cfg.spec
 
 
-def build_problem(cfg: Config, scale: float) -> DesignNLP:
-    """The NLP of a config's design problem (``scale``: baseline peak-to-peak [rad/s^2])."""
+def build_problem(cfg: Config, scale: float, options: dict | None = None) -> DesignNLP:
+    """The NLP of a config's design problem (``scale``: baseline peak-to-peak [rad/s^2]).
+
+    ``options``: further IPOPT options (e.g. warm-start settings for a front's neighbours).
+    """
     d = cfg.design
     o = d.objective
     names = [v.name for v in d.variables]
@@ -149,13 +157,15 @@ def build_problem(cfg: Config, scale: float) -> DesignNLP:
         theta_list = [values[n] for n in PARAM_NAMES]
     theta = ca.vertcat(*theta_list)
 
-    points = objective_points(cfg)
+    points = measured_points(cfg)
     plan = spot_plan(cfg, points)
     compare = plan.points[:plan.n_place]
     all_points = np.r_[points, plan.points]
     spot_kinds = plan.kinds() - {"vibration"}
+    robust = o.robust if o.name == "robust" else None
     need_states = d.constraints.rebound_speed_min is not None or d.constraints.e_apparent_min is not None \
-        or d.constraints.hand_force_max is not None or bool(spot_kinds)
+        or d.constraints.hand_force_max is not None or bool(spot_kinds) \
+        or (robust is not None and robust.quantity != "vibration")
     f_imp = impacts_function(spec, float(t[-1]), nT - 1, settings, all_points.size, need_states)
     res = f_imp.call([theta, ca.DM(all_points).T])
     alpha = res[0] / scale  # (n_all x nT), scaled
@@ -164,6 +174,11 @@ def build_problem(cfg: Config, scale: float) -> DesignNLP:
     if spot_kinds:  # the scales of the shock and power measures, from the baseline
         _a, Y_base, O_base = evaluate(f_imp, cfg.params.as_list(), all_points)
         spot_scales = baseline_scales(plan, Y_base, O_base, cfg.params.v0)
+    robust_scales = {"power": cfg.params.v0}
+    if robust is not None and robust.quantity == "shock":  # the baseline's largest peak hand force at the nodes
+        _a, _Y, O_base = evaluate(f_imp, cfg.params.as_list(), all_points)
+        hand = O_base[len(OUTPUT_NAMES) * np.arange(n_obj) + OUTPUT_NAMES.index("hand_force"), :]
+        robust_scales["shock"] = float(np.max(np.abs(hand))) or 1.0
 
     # epigraph slacks: upper u_j and lower l_j of the scaled alpha at each objective point
     u = ca.MX.sym("u", n_obj)
@@ -191,6 +206,14 @@ def build_problem(cfg: Config, scale: float) -> DesignNLP:
     elif o.name == "wide_sweet_spot":
         w = np.ones(n_obj) if o.weights is None else np.array(o.weights)
         f = ca.dot(ca.DM(w / w.sum()), spread)
+    elif robust is not None:
+        t_cvar = None
+        if robust.statistic == "cvar":
+            t_cvar = ca.MX.sym("t")
+            slacks.append(t_cvar)
+        values = nlp_values(robust, spread, res[1] if need_states else None, res[2] if need_states else None,
+                            n_obj, robust_scales, cfg.params.v0)
+        f = nlp_objective(robust, values, robust_nodes(cfg), cfg.params.v0, t_cvar)
     elif o.name == "min_peak" or o.keep == "quiet":
         f = spread[0]
     else:  # place_sweet_spot, keep close to the baseline
@@ -251,14 +274,19 @@ def build_problem(cfg: Config, scale: float) -> DesignNLP:
         # the verification re-locates the spots independently anyway
         opts.update({"ipopt.acceptable_tol": 100 * d.solver.tol, "ipopt.acceptable_iter": 5})
     P = ca.vertcat(*p_syms)
+    opts.update(options or {})
     solver = ca.nlpsol("design", "ipopt", {"x": x, "p": P, "f": f, "g": ca.vertcat(*g)}, opts)
     init = ca.Function("init", [z, P], [ca.vertcat(*[ca.mmax(A_obj[j, :]) for j in range(n_obj)]),
                                         ca.vertcat(*[ca.mmin(A_obj[j, :]) for j in range(n_obj)])])
     lbx = np.r_[np.zeros(nv), -np.inf * np.ones(n_slack)]
     ubx = np.r_[np.ones(nv), np.inf * np.ones(n_slack)]
     in_rad = not (o.name == "place_sweet_spot" and o.keep == "baseline")
+    unit_scale = scale if in_rad else 1.0
+    if robust is not None:
+        unit_scale = robust_unit_scale(robust, robust_scales, cfg.params.v0, scale)
     return DesignNLP(cfg, names, lower, upper, solver, lbx, ubx, np.array(lbg), np.array(ubg), n_slack,
-                    init, scale, points, rows, p_names, np.array(p_values), scale if in_rad else 1.0)
+                    init, scale, points, rows, p_names, np.array(p_values), unit_scale,
+                    ca.Function("objective", [x, P], [f]))
 
 
 def spec_constraints(add, knob, cfg: Config, values: dict, changes: dict):
@@ -289,12 +317,12 @@ def baseline_scale(cfg: Config) -> float:
     """
     settings = settings_for_nlp(cfg)
     t = settings.grid(settings.window)
-    f = impacts_function(nlp_spec(cfg), float(t[-1]), t.size - 1, settings, objective_points(cfg).size)
-    alpha = evaluate(f, cfg.params.as_list(), objective_points(cfg))[0]
+    points = measured_points(cfg)
+    f = impacts_function(nlp_spec(cfg), float(t[-1]), t.size - 1, settings, points.size)
+    alpha = evaluate(f, cfg.params.as_list(), points)[0]
     value = float(np.max(np.ptp(alpha, axis=1)))
     if not np.isfinite(value) or value <= 0:
         raise SolveError("the baseline design gives no vibration to scale the objective with")
-    points = objective_points(cfg)
     plan = spot_plan(cfg, points)
     if "power" in plan.kinds():
         all_points = np.r_[points, plan.points]

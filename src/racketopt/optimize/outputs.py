@@ -11,6 +11,7 @@ from ..io.record import provenance
 from ..plots.style import save_figure
 from ..plots.sweetspot import sweet_spot_figure
 from ..config.customise import variable_baseline
+from ..config.design import objective_unit
 from ..config.derived import config_text, derived_config
 from ..units import unit_of
 from .recipe import Recipe, make_recipe
@@ -35,7 +36,7 @@ def summary_table(result: SolveResult) -> str:
                   f"solver: {len(result.starts)} starts, {result.iterations} IPOPT iterations, "
                   f"{result.wall_time_s:.1f} s; status {result.status}"]
         return "\n".join(lines)
-    unit = "rad/s^2" if d.objective.name != "place_sweet_spot" or d.objective.keep == "quiet" else ""
+    unit = objective_unit(d.objective)
     lines += ["", f"{'objective':<24}{'baseline':>14}{'optimum':>14}",
               f"{'value (verified) ' + unit:<24}{bv.objective:>14.6g}{ov.objective:>14.6g}",
               f"{'sweet spot [m]':<24}{bv.sweet_spot.sweet_spot:>+14.4f}{ov.sweet_spot.sweet_spot:>+14.4f}",
@@ -135,8 +136,7 @@ def _level(result: SolveResult):
 def write_recipe(out: Path, cfg: Config, result: SolveResult, recipe: Recipe):
     """recipe.md and customised.yaml of a customisation solve."""
     v = recipe.verified
-    unit = "rad/s^2" if cfg.design.objective.name != "place_sweet_spot" or cfg.design.objective.keep == "quiet" \
-        else "sum of squared relative changes"
+    unit = objective_unit(cfg.design.objective)
     verdict = verdict_lines(cfg.design.objective.name, result.baseline_verified.objective,
                             result.optimum_verified.objective, None if v is None else v.objective, unit,
                             [] if v is None else v.constraints, recipe.failure)

@@ -10,12 +10,13 @@ from ..analysis.modal import modes
 from ..analysis.sweetspot import SweetSpot, curve_for_config, peak_to_peak_at
 from ..analysis.sweetspots import three_sweet_spots
 from ..config.customise import is_customisation, variable_baseline
-from ..config.design import objective_points, reference_point
+from ..config.design import reference_point
 from ..config.racket import POINT, SWING_AXIS, free_frequencies, mass_properties
 from ..config.spec_quantities import SPEC_QUANTITIES
 from ..config.params import Params
 from ..config.schema import Config
 from ..simulation.impacts import simulate_many
+from .robust import measured_points, robust_nodes, statistic, verified_values
 
 FEASIBILITY_TOL = 1e-3  # relative slack allowed on a verified constraint
 
@@ -60,7 +61,7 @@ def verify(cfg: Config, params: Params, level: float | None = None, values: dict
     d = cfg.design
     o = d.objective
     fine = cfg.settings.tighter(100.0, d.solver.verify_refine)
-    points = objective_points(cfg)
+    points = measured_points(cfg)
     pp = peak_to_peak_at(params, points, cfg.spec, fine)
 
     def value_of(name):
@@ -79,6 +80,10 @@ def verify(cfg: Config, params: Params, level: float | None = None, values: dict
     if o.name == "wide_sweet_spot":
         w = np.ones(points.size) if o.weights is None else np.array(o.weights)
         objective = float(pp.max()) if o.measure == "worst" else float(np.dot(w / w.sum(), pp))
+    elif o.name == "robust":  # every speed node integrated on its own, with the exact contact law
+        nodes = robust_nodes(cfg)
+        node_values = verified_values(params, nodes, o.robust, cfg.spec, fine)
+        objective = statistic(node_values, nodes, o.robust)
     elif o.name == "place_sweet_spot" and o.keep == "baseline":
         names = [v.name for v in d.variables]
         rng = np.array([v.upper - v.lower for v in d.variables])
@@ -121,6 +126,8 @@ def verify(cfg: Config, params: Params, level: float | None = None, values: dict
         record(name, _or_nan(located[o.kind]), o.p - 0.005, o.p + 0.005, "m")
     for i, w in enumerate(c.sweet_spot_windows):  # the re-located spot must lie in its window
         record(f"sweet_spot_window_{i + 1}_{w.kind}", _or_nan(located[w.kind]), *w.interval, "m")
+    if o.name == "robust":  # rebound speeds exist only where the ball left the strings
+        record("robust_nodes_defined", float(np.mean(np.isfinite(node_values))), 1.0, None, "fraction")
     record_spec(record, cfg, params, values or {})
     # bounds hold by construction; "active" for bounds means at a bound
     feasible = all(r["holds"] for r in constraints)

@@ -1,0 +1,296 @@
+"""Several rackets side by side for one player: spec sheets, sweet spots and the player's expected numbers.
+
+For each racket (a config with a ``racket`` section: impact points must be placed in cm from
+the tip) :func:`compare_rackets` computes
+
+- its spec sheet (:func:`racketopt.analysis.specsheet.spec_sheet`) and its three sweet-spot
+  curves (:func:`racketopt.analysis.sweetspots.three_sweet_spots`) at the hit
+  distribution's mean ball speed;
+- the three criteria **simulated directly at every quadrature node** of the hit
+  distribution placed on that racket (:func:`racketopt.analysis.hits.hit_rule`): vibration
+  (first peak-to-peak of alpha [rad/s^2], :func:`~racketopt.analysis.sweetspot.peak_to_peak_at`),
+  hand shock (peak hand force [N], :func:`~racketopt.analysis.sweetspots.hand_force_peaks`)
+  and rebound speed ([m/s], :func:`~racketopt.analysis.sweetspots.rebound_speeds`: unilateral
+  contact whatever the config's law, as the power sweet spot), each at every ball-speed node;
+- their expected values and 90th percentiles (:meth:`~racketopt.analysis.hits.HitRule.expected`,
+  :meth:`~racketopt.analysis.hits.HitRule.percentile`), and a ranking per criterion by the
+  expected value: lower vibration and shock, higher rebound speed is better; values within
+  :data:`TIE_RELATIVE` of each other share a rank.
+
+Nothing here words or draws anything (:mod:`racketopt.report.compare` does).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..config.hits import HitDistribution
+from ..errors import BadInput, IntegrationError
+from .hits import POSITION_POINTS, SPEED_POINTS, HitRule, hit_rule
+from .specsheet import SpecSheetView, spec_sheet
+from .sweetspot import peak_to_peak_at
+from .sweetspots import ThreeSweetSpots, hand_force_peaks, rebound_speeds, three_sweet_spots
+
+#: The criteria: (what, unit, which is better).
+CRITERIA = {"vibration": ("first peak-to-peak of alpha", "rad/s^2", "lower"),
+            "shock": ("peak hand force", "N", "lower"),
+            "power": ("rebound speed", "m/s", "higher")}
+#: Expected values closer than this (relative to the larger) share a rank.
+TIE_RELATIVE = 1e-3
+#: Most rackets of one comparison.
+MAX_RACKETS = 10
+#: The percentile reported beside the expected value.
+QUANTILE = 0.9
+
+
+@dataclass(frozen=True)
+class CriterionStats:
+    """One criterion of one racket over the hit distribution.
+
+    Attributes
+    ----------
+    expected, p90 : float or None
+        Expected value and 90th percentile [``unit``]; None when not every node has a value.
+    lowest, highest : float or None
+        Smallest and largest value at the nodes.
+    unit : str
+    message : str or None
+        Why a value is missing.
+    """
+
+    expected: float | None
+    p90: float | None
+    lowest: float | None
+    highest: float | None
+    unit: str
+    message: str | None = None
+
+
+@dataclass(frozen=True)
+class RacketResult:
+    """One racket of a comparison.
+
+    Attributes
+    ----------
+    label : str
+        Its name in tables (the config's name, made unique).
+    cfg : Config
+    rule : HitRule
+        The hit distribution on this racket.
+    speed : float
+        Ball speed of the curves and spots [m/s] (the distribution's mean speed).
+    sheet : SpecSheetView or None
+    spots : ThreeSweetSpots or None
+        The three curves at ``speed`` (None when the integration failed).
+    values : dict
+        Per criterion, the simulated values at the nodes, shape (speed nodes, position nodes).
+    stats : dict
+        Per criterion, its :class:`CriterionStats`.
+    error : str or None
+        Why the racket could not be simulated (the integration failed).
+    wall_time_s : float
+    """
+
+    label: str
+    cfg: object
+    rule: HitRule
+    speed: float
+    sheet: SpecSheetView | None = None
+    spots: ThreeSweetSpots | None = None
+    values: dict = field(default_factory=dict)
+    stats: dict = field(default_factory=dict)
+    error: str | None = None
+    wall_time_s: float = 0.0
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Rackets side by side for one hit distribution.
+
+    Attributes
+    ----------
+    rackets : list of RacketResult
+    hits : HitDistribution
+    ranks : dict
+        Per criterion, the rank of each racket by expected value (1 is best; None: no value).
+    ties : dict
+        Per criterion, groups (lists of racket indices) that share a rank.
+    notes : list of str
+        Caveats that apply to the whole comparison.
+    points, speed_points : int
+        Position and (normal) ball-speed nodes of the quadrature.
+    wall_time_s : float
+    """
+
+    rackets: list
+    hits: HitDistribution
+    ranks: dict
+    ties: dict
+    notes: list
+    points: int
+    speed_points: int
+    wall_time_s: float
+
+    @property
+    def failed(self) -> list:
+        """The rackets whose integration failed."""
+        return [r for r in self.rackets if r.error is not None]
+
+    def winners(self, kind: str) -> list[int]:
+        """Indices of the rackets ranked first for ``kind`` (several when tied)."""
+        return [i for i, r in enumerate(self.ranks[kind]) if r == 1]
+
+
+def check_rackets(cfgs) -> list[str]:
+    """Refuse, before any work, what cannot be compared; the labels of the rackets.
+
+    Raises
+    ------
+    BadInput
+        No racket, more than :data:`MAX_RACKETS`, or a config without a ``racket`` section
+        (naming its file).
+    """
+    if not cfgs:
+        raise BadInput("compare needs at least one racket")
+    if len(cfgs) > MAX_RACKETS:
+        raise BadInput(f"{len(cfgs)} rackets: compare takes at most {MAX_RACKETS}")
+    for cfg in cfgs:
+        if cfg.racket is None:
+            raise BadInput(f"{cfg.source}: racket: compare places the hits in cm from the tip, which needs a racket "
+                           "section (a frame's spec sheet, or its geometry: e.g. racket: {length_cm: 68.6, "
+                           "head_size_in2: 100}); a plain lumped config or a fitted.yaml has none")
+    labels, seen = [], {}
+    for cfg in cfgs:
+        seen[cfg.name] = seen.get(cfg.name, 0) + 1
+        labels.append(cfg.name if seen[cfg.name] == 1 else f"{cfg.name} #{seen[cfg.name]}")
+    return labels
+
+
+def hit_rules(cfgs, hits: HitDistribution, points: int = POSITION_POINTS,
+              speed_points: int = SPEED_POINTS) -> list[HitRule]:
+    """The hit distribution placed on every racket (before any simulation: its errors are bad input)."""
+    check_rackets(cfgs)
+    return [hit_rule(hits, cfg, points, speed_points) for cfg in cfgs]
+
+
+def node_values(cfg, rule: HitRule) -> dict[str, np.ndarray]:
+    """The three criteria simulated at every node: per criterion an array (speed nodes, position nodes).
+
+    Rebound speeds are nan where the ball is still on the strings at the end of the run.
+    """
+    out = {kind: np.empty((rule.speed.nodes.size, rule.p.size)) for kind in CRITERIA}
+    for j, v0 in enumerate(rule.speed.nodes):
+        params = cfg.params.replace(v0=float(v0))
+        out["vibration"][j] = peak_to_peak_at(params, rule.p, cfg.spec, cfg.settings)
+        out["shock"][j] = hand_force_peaks(params, rule.p, cfg.spec, cfg.settings)
+        out["power"][j] = rebound_speeds(params, rule.p, cfg.spec, cfg.settings)
+    return out
+
+
+def criterion_stats(kind: str, values: np.ndarray, rule: HitRule) -> CriterionStats:
+    """Expected value, 90th percentile and range of one criterion's node values."""
+    unit = CRITERIA[kind][1]
+    finite = np.isfinite(values)
+    if not finite.all():
+        message = (f"no {CRITERIA[kind][0]} at {int((~finite).sum())} of {values.size} nodes (the ball is still "
+                   "on the strings at the end of the run): increase simulation.duration")
+        return CriterionStats(None, None, None, None, unit, message)
+    return CriterionStats(rule.expected(values), rule.percentile(values, QUANTILE), float(values.min()),
+                          float(values.max()), unit)
+
+
+def rank(values, better: str, tie: float = TIE_RELATIVE) -> tuple[list, list]:
+    """Competition ranks (1 is best, equal values share a rank) and the tied groups.
+
+    ``values`` may hold None (unranked). Values within ``tie`` of the first of their group
+    (relative to the larger magnitude) are tied.
+    """
+    known = [(v, i) for i, v in enumerate(values) if v is not None]
+    known.sort(key=lambda vi: vi[0] if better == "lower" else -vi[0])
+    ranks: list = [None] * len(values)
+    groups: list = []
+    for n, (v, i) in enumerate(known):
+        lead = groups[-1][0] if groups else None
+        if lead is not None and abs(v - values[lead]) <= tie * max(abs(v), abs(values[lead])):
+            groups[-1].append(i)
+            ranks[i] = ranks[lead]
+        else:
+            groups.append([i])
+            ranks[i] = n + 1
+    return ranks, [g for g in groups if len(g) > 1]
+
+
+def _notes(cfgs, hits: HitDistribution) -> list[str]:
+    notes = []
+    if len({c.spec.formulation for c in cfgs}) > 1 or len({c.spec.contact for c in cfgs}) > 1:
+        notes.append("the rackets use different formulations or contact laws: their numbers are not like for like")
+    if len({c.settings.window for c in cfgs}) > 1:
+        notes.append("the rackets' simulation windows differ: their first peak-to-peaks are over different windows")
+    if hits.speed.kind == "racket" and len({c.params.v0 for c in cfgs}) > 1:
+        notes.append("no ball speed given and the rackets' own speeds (v0) differ: every response is proportional "
+                     "to v0, so give hits.ball_speed to compare them at the same speed")
+    if any(c.spec.contact != "unilateral" for c in cfgs):
+        notes.append("rebound speeds are simulated with unilateral contact (the ball must leave the strings), the "
+                     "vibration and hand shock with each config's own contact law")
+    paper = [c.name for c in cfgs if c.spec.formulation == "paper"]
+    if paper:
+        notes.append(f"rebound speed and power sweet spot of the paper formulation ({', '.join(paper)}) are not "
+                     "physical: the ball's torque on the rod does no consistent work in equation (3) as printed (its "
+                     "rebound grows toward the ends of the rod); use model.formulation: reciprocal for them")
+    return notes
+
+
+def compare_rackets(cfgs, hits: HitDistribution, points: int = POSITION_POINTS, speed_points: int = SPEED_POINTS,
+                    rules: list[HitRule] | None = None, log: Callable[[str], None] | None = None) -> Comparison:
+    """Compare rackets for one hit distribution (see the module docstring).
+
+    Parameters
+    ----------
+    cfgs : sequence of Config
+        Each with a ``racket`` section.
+    hits : HitDistribution
+    points, speed_points : int
+        Position nodes (odd: composite Simpson) and nodes of a normal ball speed.
+    rules : list of HitRule, optional
+        The distribution already placed on each racket (:func:`hit_rules`).
+    log : callable, optional
+        Called with one line per racket as it is done.
+
+    Returns
+    -------
+    Comparison
+        A racket whose integration failed has ``error`` set and no numbers; the others are complete.
+    """
+    start = time.perf_counter()
+    labels = check_rackets(cfgs)
+    rules = rules if rules is not None else hit_rules(cfgs, hits, points, speed_points)
+    results = []
+    for label, cfg, rule in zip(labels, cfgs, rules):
+        t0 = time.perf_counter()
+        speed = rule.speed.mean()
+        try:
+            spots = three_sweet_spots(cfg, cfg.params.replace(v0=speed))
+            sheet = spec_sheet(cfg, sweet_spots=spots)
+            values = node_values(cfg, rule)
+        except IntegrationError as exc:
+            results.append(RacketResult(label, cfg, rule, speed, error=str(exc),
+                                        wall_time_s=time.perf_counter() - t0))
+            if log:
+                log(f"{label}: {exc}")
+            continue
+        stats = {kind: criterion_stats(kind, v, rule) for kind, v in values.items()}
+        results.append(RacketResult(label, cfg, rule, speed, sheet, spots, values, stats,
+                                    wall_time_s=time.perf_counter() - t0))
+        if log:
+            log(f"{label}: {rule.p.size} impact points x {rule.speed.nodes.size} ball speeds in "
+                f"{time.perf_counter() - t0:.1f} s")
+    ranks, ties = {}, {}
+    for kind, (_what, _unit, better) in CRITERIA.items():
+        expected = [r.stats[kind].expected if r.error is None else None for r in results]
+        ranks[kind], ties[kind] = rank(expected, better)
+    return Comparison(results, hits, ranks, ties, _notes(cfgs, hits), points, speed_points,
+                      time.perf_counter() - start)

@@ -1,0 +1,277 @@
+"""Trade-off fronts by the epsilon-constraint method, each point verified as ``solve`` verifies.
+
+The design problem's objective f is minimised while one of its bounds (the config's
+``pareto.bound``) takes the values of the sweep. The bound is already an NLP parameter of the
+built problem (:func:`racketopt.optimize.nlp.build_problem`), so the front reuses one IPOPT
+solver: the first point is a multi-start solve, each next point starts from its neighbour's
+optimum (warm start), and a point whose warm start fails is tried again from the problem's
+starts.
+
+Each optimum is verified independently (finer samples, tighter tolerances, exact contact law)
+with the bound at its value. The second objective is the verified value of the quantity the
+bound limits (for ``rebound_speed_min`` the least rebound speed over the zone). IPOPT's
+multiplier of the bound is the slope of the front, ``d f* / d bound`` (envelope theorem); the
+front also carries the finite-difference slope of the verified points beside it. Points that
+failed, did not verify, or are dominated by another verified point are flagged, not dropped.
+The knee is the verified non-dominated point farthest from the line through the front's two
+ends (both objectives scaled to [0, 1]).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..config.customise import params_of_design
+from ..config.design import bound_quantity, objective_unit, with_bound
+from ..config.params import Params
+from ..config.schema import Config
+from ..errors import IntegrationError, SolveError
+from .nlp import baseline_scale, build_problem
+from .solver import run_start, starting_points
+from .verification import verify
+
+
+@dataclass
+class FrontPoint:
+    """One point of a front.
+
+    Attributes
+    ----------
+    bound : float
+        The swept bound's value [its unit].
+    status : str
+        ``optimal`` (IPOPT succeeded and the verified design holds every constraint),
+        ``unverified`` (IPOPT succeeded, the verification found a violation or could not run)
+        or ``failed`` (IPOPT did not succeed).
+    values : dict
+        The design variables.
+    params : Params
+    objective : float or None
+        Verified objective [its unit].
+    quantity : float or None
+        Verified value of the bounded quantity [its unit].
+    slope : float or None
+        ``d objective / d bound`` from IPOPT's multiplier of the bound.
+    iterations : int
+    dominated : bool
+    knee : bool
+    message : str
+    """
+
+    bound: float
+    status: str
+    values: dict
+    params: Params
+    objective: float | None
+    quantity: float | None
+    slope: float | None
+    iterations: int
+    dominated: bool = False
+    knee: bool = False
+    message: str = ""
+    slope_fd: float | None = None
+
+
+@dataclass
+class Front:
+    """A computed front and how it was made."""
+
+    cfg: Config
+    bound: str
+    quantity: str
+    better: str
+    points: list[FrontPoint]
+    baseline_objective: float | None
+    baseline_quantity: float | None
+    objective_unit: str
+    quantity_unit: str
+    wall_time_s: float
+    notes: list[str] = field(default_factory=list)
+
+    def verified(self) -> list[FrontPoint]:
+        """The points with status optimal."""
+        return [p for p in self.points if p.status == "optimal"]
+
+
+#: IPOPT options of a warm start from the neighbouring point's primal-dual solution.
+WARM_START = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-9,
+              "ipopt.warm_start_slack_bound_push": 1e-9, "ipopt.warm_start_mult_bound_push": 1e-9,
+              "ipopt.mu_init": 1e-6}
+
+
+@dataclass
+class _Run:
+    success: bool
+    objective: float
+    iterations: int
+    design: dict
+    x: np.ndarray
+    lam_g: np.ndarray
+    lam_x: np.ndarray
+    lam_p: np.ndarray
+
+
+def _warm_run(problem, previous: _Run, p_values) -> _Run | None:
+    """IPOPT from a neighbour's primal-dual solution (None when it does not succeed)."""
+    try:
+        sol = problem.nlp_solver(x0=previous.x, lam_g0=previous.lam_g, lam_x0=previous.lam_x, p=p_values,
+                                 lbx=problem.lbx, ubx=problem.ubx, lbg=problem.lbg, ubg=problem.ubg)
+    except RuntimeError:
+        return None
+    stats = problem.nlp_solver.stats()
+    if not stats["success"]:
+        return None
+    x = np.array(sol["x"]).ravel()
+    z = np.clip(x[:len(problem.names)], 0, 1)
+    design = {n: float(v) for n, v in zip(problem.names, problem.lower + (problem.upper - problem.lower) * z)}
+    return _Run(True, float(sol["f"]), int(stats.get("iter_count", 0)), design, x, np.array(sol["lam_g"]).ravel(),
+                np.array(sol["lam_x"]).ravel(), np.array(sol["lam_p"]).ravel())
+
+
+def _cold_run(cold, z0, p_values, index) -> _Run | None:
+    """One start of the cold problem (None when it does not succeed), kept for the warm starts after it."""
+    outcome, lam = run_start(cold, z0, p_values, index)
+    if not outcome.success:
+        return None
+    x = _solution_of(cold, outcome, p_values)
+    return _Run(True, outcome.objective, outcome.iterations, outcome.design, x, lam["g"], np.zeros(x.size),
+                lam["p"])
+
+
+def _solution_of(problem, outcome, p_values) -> np.ndarray:
+    """The full NLP vector (design and slacks) of an outcome: slacks re-initialised at its design."""
+    z = _z_of(problem, outcome.design)
+    u, low = (np.asarray(a).ravel() for a in problem.init_slacks(z, p_values))
+    x = [*z, *u, *low]
+    if problem.n_slack > 2 * u.size:
+        x.append(float(np.max(u - low)))
+    return np.array(x, dtype=float)
+
+
+def _z_of(problem, values: dict) -> np.ndarray:
+    return np.array([(values[n] - lo) / (hi - lo) for n, lo, hi in zip(problem.names, problem.lower, problem.upper)])
+
+
+def _record(verified, name: str):
+    for r in verified.constraints:
+        if r["name"] == name:
+            return r
+    return None
+
+
+#: Relative difference below which two verified values count as equal (integration noise).
+TIE = 1e-6
+
+
+def mark_dominance(points: list[FrontPoint], better: str) -> None:
+    """Flag the verified points another verified point dominates, and the knee of the rest."""
+    good = [p for p in points if p.status == "optimal"]
+    sign = 1.0 if better == "max" else -1.0  # larger sign * quantity is better
+
+    def dominates(b, a):  # beyond a relative tolerance: repeated optima are ties, not dominated
+        tol_f, tol_q = TIE * max(abs(a.objective), 1e-300), TIE * max(abs(a.quantity), 1e-300)
+        no_worse = b.objective <= a.objective + tol_f and sign * b.quantity >= sign * a.quantity - tol_q
+        better_somewhere = b.objective < a.objective - tol_f or sign * b.quantity > sign * a.quantity + tol_q
+        return no_worse and better_somewhere
+
+    for a in good:
+        a.dominated = any(b is not a and dominates(b, a) for b in good)
+    front = [p for p in good if not p.dominated]
+    if len(front) < 3:
+        return
+    f = np.array([p.objective for p in front])
+    q = np.array([p.quantity for p in front])
+    fs = (f - f.min()) / (np.ptp(f) or 1.0)
+    qs = (q - q.min()) / (np.ptp(q) or 1.0)
+    ends = np.argsort(qs)[[0, -1]]
+    a, b = np.array([qs[ends[0]], fs[ends[0]]]), np.array([qs[ends[1]], fs[ends[1]]])
+    d = b - a
+    dist = np.abs(d[0] * (fs - a[1]) - d[1] * (qs - a[0])) / (np.hypot(*d) or 1.0)
+    front[int(np.argmax(dist))].knee = True
+
+
+def finite_difference_slopes(points: list[FrontPoint]) -> None:
+    """``slope_fd``: d objective / d bound of the verified points by central differences."""
+    good = [p for p in points if p.status == "optimal"]
+    if len(good) < 2:
+        return
+    x = np.array([p.bound for p in good])
+    y = np.array([p.objective for p in good])
+    for p, s in zip(good, np.gradient(y, x)):
+        p.slope_fd = float(s)
+
+
+def pareto_front(cfg: Config, log=print) -> Front:
+    """The front of ``cfg``'s objective against its ``pareto.bound`` (see the module docstring).
+
+    Raises
+    ------
+    SolveError
+        When the config has no ``pareto`` section or its baseline cannot be simulated.
+    """
+    if cfg.pareto is None or cfg.design is None:
+        raise SolveError("the config has no pareto section (pareto: {bound, from, to, points})")
+    t0 = time.perf_counter()
+    bound = cfg.pareto.bound
+    record_name, better = bound_quantity(bound)
+    try:
+        scale = baseline_scale(cfg)
+        base_verified = verify(cfg, cfg.params)
+    except IntegrationError as exc:
+        raise SolveError(f"the baseline design cannot be simulated: {exc}") from None
+    level = base_verified.sweet_spot.level
+    base_record = _record(base_verified, record_name)
+    problem = build_problem(cfg, scale)
+    warm = build_problem(cfg, scale, WARM_START)
+    k = problem.p_names.index(bound)
+    starts = starting_points(cfg)
+    points: list[FrontPoint] = []
+    previous: _Run | None = None
+    unit = ""
+    for i, value in enumerate(cfg.pareto.values):
+        p_values = problem.p_values.copy()
+        p_values[k] = value
+        run = _warm_run(warm, previous, p_values) if previous is not None else None
+        if run is None:  # the first point, or the warm start failed: the problem's own starts
+            tries = list(starts) if previous is None else [_z_of(problem, previous.design), *starts]
+            runs = [r for r in (_cold_run(problem, z0, p_values, i) for z0 in tries) if r is not None]
+            run = min(runs, key=lambda r: r.objective) if runs else None
+        bounded = dataclasses.replace(cfg, design=dataclasses.replace(
+            cfg.design, constraints=with_bound(cfg.design.constraints, bound, value)))
+        if run is None:
+            points.append(FrontPoint(value, "failed", {}, cfg.params, None, None, None, 0,
+                                     message="IPOPT did not succeed from the neighbour or from any start"))
+            log(f"  point {i + 1}/{len(cfg.pareto.values)}: {bound} = {value:g}: failed")
+            continue
+        params = params_of_design(cfg, run.design)
+        slope = float(-problem.objective_unit_scale * run.lam_p[k])
+        try:
+            ver = verify(bounded, params, level, run.design)
+        except IntegrationError as exc:
+            points.append(FrontPoint(value, "unverified", dict(run.design), params, None, None, slope,
+                                     run.iterations, message=f"the verification could not run: {exc}"))
+            continue
+        rec = _record(ver, record_name)
+        unit = rec["unit"] if rec else unit
+        status = "optimal" if ver.feasible else "unverified"
+        bad = [r["name"] for r in ver.constraints if not r["holds"]]
+        message = "" if ver.feasible else "the verified design violates " + ", ".join(bad)
+        if ver.feasible and rec is not None and not rec["active"]:
+            message = "the bound is not active here: the point is the optimum without it"
+        points.append(FrontPoint(value, status, dict(run.design), params, ver.objective,
+                                 None if rec is None else float(rec["value"]), slope, run.iterations,
+                                 message=message))
+        previous = run
+        log(f"  point {i + 1}/{len(cfg.pareto.values)}: {bound} = {value:g}: {status}, objective "
+            f"{ver.objective:.6g}, {record_name} {points[-1].quantity:.6g}, {run.iterations} iterations")
+    mark_dominance(points, better)
+    finite_difference_slopes(points)
+    o = cfg.design.objective
+    unit_of_objective = objective_unit(o)
+    return Front(cfg, bound, record_name, better, points, base_verified.objective,
+                 None if base_record is None else float(base_record["value"]), unit_of_objective,
+                 unit or (base_record or {}).get("unit", ""), time.perf_counter() - t0)

@@ -1,0 +1,123 @@
+"""Figures of a trade-off front: the front itself with its slope, and the designs along it.
+
+The figures take plain arrays and labels (computed by :mod:`racketopt.optimize.pareto`);
+nothing here computes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from .style import KRAD, new_figure
+
+
+def front_figure(quantity, objective, status, dominated, knee, baseline, labels: dict, slopes=None) -> Figure:
+    """The front: objective against the bounded quantity, with the baseline, the knee and flagged points.
+
+    Parameters
+    ----------
+    quantity, objective : array_like
+        Per point: the verified bounded quantity [its unit] and objective [rad/s^2 or its unit]
+        (nan where a point has none).
+    status : sequence of str
+        ``optimal``, ``unverified`` or ``failed`` per point.
+    dominated, knee : sequence of bool
+    baseline : (float, float) or None
+        (quantity, objective) of the baseline design.
+    labels : dict
+        ``quantity``, ``objective`` (axis labels with units), ``title``, ``objective_in_krad``
+        (whether the objective is in rad/s^2 and shown in 10^3 rad/s^2), ``bound`` (axis label
+        of the swept bound).
+    slopes : (bound, multiplier slope, finite-difference slope), optional
+        Drawn in a second panel: d objective / d bound along the front.
+    """
+    q = np.asarray(quantity, dtype=float)
+    f = np.asarray(objective, dtype=float) * (KRAD if labels.get("objective_in_krad") else 1.0)
+    ok = np.array([s == "optimal" for s in status])
+    dom = np.asarray(dominated, dtype=bool)
+    good = ok & ~dom
+    fig = new_figure((11.5, 4.6) if slopes is not None else (7, 4.8))
+    axes = fig.subplots(1, 2 if slopes is not None else 1, squeeze=False)[0]
+    ax = axes[0]
+    order = np.argsort(q[good])
+    ax.plot(q[good][order], f[good][order], "-o", color="C0", lw=1.8, ms=5, label="front (verified, non-dominated)")
+    if np.any(ok & dom):
+        ax.plot(q[ok & dom], f[ok & dom], "s", mfc="none", color="C1", ms=8, label="dominated (flagged)")
+    if np.any(~ok & np.isfinite(q) & np.isfinite(f)):
+        bad = ~ok & np.isfinite(q) & np.isfinite(f)
+        ax.plot(q[bad], f[bad], "x", color="C3", ms=8, label="not verified (flagged)")
+    k = np.flatnonzero(np.asarray(knee, dtype=bool))
+    if k.size:
+        ax.plot(q[k], f[k], "*", color="C3", ms=16, zorder=5, label="knee")
+    if baseline is not None and all(v is not None for v in baseline):
+        fb = baseline[1] * (KRAD if labels.get("objective_in_krad") else 1.0)
+        shown = f[np.isfinite(f)]
+        top = float(shown.max()) if shown.size else fb
+        low = float(shown.min()) if shown.size else fb
+        if shown.size and fb > top + 1.5 * max(top - low, 0.05 * abs(top)):
+            # far above the front: drawn at the top edge with its value, so the front keeps the axis
+            span = max(top - low, 0.05 * abs(top))
+            ax.set_ylim(low - 0.15 * span, top + 0.45 * span)
+            edge = top + 0.38 * span
+            ax.plot([baseline[0]], [edge], "^", color="0.3", ms=9,
+                    label=f"baseline design (off the axis: {fb:.4g})")
+            ax.annotate(f"baseline {fb:.4g}", (baseline[0], edge), textcoords="offset points", xytext=(8, -4),
+                        fontsize=8, color="0.3")
+        else:
+            ax.plot([baseline[0]], [fb], "D", color="0.3", ms=8, label="baseline design")
+    ax.set_xlabel(labels["quantity"])
+    ax.set_ylabel(labels["objective"])
+    ax.set_title(labels.get("title", "Trade-off front"))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    if slopes is not None:
+        b, s_mult, s_fd = (np.asarray(a, dtype=float) for a in slopes)
+        scale = KRAD if labels.get("objective_in_krad") else 1.0
+        ax2 = axes[1]
+        ax2.plot(b, s_mult * scale, "-o", color="C0", ms=4, label="IPOPT's multiplier of the bound")
+        ax2.plot(b, s_fd * scale, "--s", color="C2", ms=4, mfc="none", label="finite differences of the front")
+        ax2.axhline(0, color="0.6", lw=0.8)
+        ax2.set_xlabel(labels["bound"])
+        unit = labels.get("slope_unit", "")
+        ax2.set_ylabel(f"slope d(objective)/d(bound) {unit}")
+        ax2.set_title("Slope of the front: the price of the bound")
+        ax2.grid(alpha=0.3)
+        ax2.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def designs_figure(quantity, designs: dict, status, title: str, quantity_label: str) -> Figure:
+    """Small multiples: each design variable (scaled to its bounds) along the front.
+
+    Parameters
+    ----------
+    quantity : array_like
+        The verified bounded quantity per point (x of every panel).
+    designs : dict
+        ``{label: (values, lower, upper)}`` per design variable, values per point.
+    status : sequence of str
+    """
+    q = np.asarray(quantity, dtype=float)
+    ok = np.array([s == "optimal" for s in status]) & np.isfinite(q)
+    n = len(designs)
+    cols = min(3, n)
+    rows = int(np.ceil(n / cols))
+    fig = new_figure((3.6 * cols, 2.5 * rows + 0.6))
+    axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
+    order = np.argsort(q[ok])
+    for ax, (label, (values, lo, hi)) in zip(axes, designs.items()):
+        v = np.asarray(values, dtype=float)
+        ax.plot(q[ok][order], v[ok][order], "-o", ms=3, color="C0")
+        ax.axhline(lo, color="0.5", ls=":", lw=1)
+        ax.axhline(hi, color="0.5", ls=":", lw=1)
+        ax.set_title(label, fontsize=9)
+        ax.set_xlabel(quantity_label, fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3)
+    for ax in axes[n:]:
+        ax.set_visible(False)
+    fig.suptitle(title + "  (dotted: the variable's bounds)", fontsize=10)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,155 @@
+"""The files of ``racketopt compare`` (racketopt.report.compare): one run of the command on two small frames,
+one of them a fitted-style lumped config with a racket geometry section; every file read back."""
+
+from __future__ import annotations
+
+import csv
+import json
+import re
+from pathlib import Path
+
+import pytest
+import yaml
+
+from racketopt.calibrate.template import config_data
+from racketopt.cli import main
+from racketopt.config import ModelSpec, loads
+from racketopt.report.compare import FILES
+
+SIMULATION = {"duration": 0.01, "samples": 501, "rtol": 1.0e-7, "atol": 1.0e-9}
+FRAME = """
+name: stiff_frame
+model: {formulation: reciprocal, contact: unilateral, ball_restitution: 0.83}
+racket: {head_size_in2: 100, pattern: 16x19, string_tension_lb: 55,
+         spec: {mass_g: 318, balance_cm: 33.0, swingweight_kgcm2: 320, ra: 71}}
+simulation: {duration: 0.01, samples: 501, rtol: 1.0e-7, atol: 1.0e-9}
+sweep: {points: 11}
+"""
+HITS = """name: small_player
+hits:
+  relative_to: face_centre
+  from_tip_cm: {mean: -2.0, sd: 3.0}
+  across_cm: {sd: 2.0}
+  ball_speed: {values: [22, 28], weights: [1, 1]}
+"""
+
+
+def fitted_style(frame_cfg) -> dict:
+    """What `racketopt fit` writes (model parameters only), plus a racket geometry section and the frame's
+    simulation settings: a fitted racket placed on a 27 in frame."""
+    params = frame_cfg.params.replace(k2=frame_cfg.params.k2 * 0.7, k3=frame_cfg.params.k3 * 0.7)
+    data = config_data(None, "fitted_frame", "a fitted model", ModelSpec("reciprocal", "unilateral"), 1e-5, params)
+    data.update(racket={"length_cm": 68.58, "head_size_in2": 100}, simulation=SIMULATION, sweep={"points": 11})
+    return data
+
+
+@pytest.fixture(scope="module")
+def compared(tmp_path_factory):
+    base = tmp_path_factory.mktemp("compare")
+    frame = base / "stiff_frame.yaml"
+    frame.write_text(FRAME)
+    fitted = base / "fitted.yaml"
+    fitted.write_text(yaml.safe_dump(fitted_style(loads(FRAME))))
+    hits = base / "hits.yaml"
+    hits.write_text(HITS)
+    out = base / "out"
+    code = main(["compare", str(frame), str(fitted), "--hits", str(hits), "--points", "21", "--out", str(out)])
+    assert code == 0
+    return out
+
+
+def test_every_file_is_written(compared):
+    assert sorted(p.name for p in compared.iterdir()) == sorted(FILES)
+    for name in ("compare_curves.png", "compare_criteria.png"):
+        assert (compared / name).read_bytes()[:4] == b"\x89PNG"
+
+
+def test_csv_has_one_row_per_racket_and_agrees_with_the_json(compared):
+    rows = list(csv.DictReader((compared / "compare.csv").open()))
+    data = json.loads((compared / "compare.json").read_text())
+    assert [r["racket"] for r in rows] == ["stiff_frame", "fitted_frame"] == [r["label"] for r in data["rackets"]]
+    stems = {"vibration": "vibration_{}_rad_per_s2", "shock": "shock_{}_N", "power": "rebound_{}_m_per_s"}
+    for row, rec in zip(rows, data["rackets"]):
+        assert row["status"] == "ok" and rec["status"] == "ok"
+        for kind, stem in stems.items():
+            crit = rec["criteria"][kind]
+            assert float(row[stem.format("expected")]) == pytest.approx(crit["expected"], rel=1e-9)
+            assert float(row[stem.format("p90")]) == pytest.approx(crit["p90"], rel=1e-9)
+            assert int(row[f"{stem.split('_')[0]}_rank"]) == crit["rank"]
+        for kind in ("vibration", "shock", "power"):
+            spot = rec["spec_sheet"]["sweet_spots"][kind]["from_tip_cm"]
+            assert float(row[f"{kind}_spot_from_tip_cm"]) == pytest.approx(spot, rel=1e-9)
+        assert float(row["mass_g"]) == pytest.approx(rec["spec_sheet"]["mass_g"])
+        # the hits sit 2 cm toward the tip of each face centre (before truncation shifts the mean)
+        assert rec["hits"]["face_centre_from_tip_cm"] == pytest.approx(float(row["face_centre_from_tip_cm"]))
+        assert abs(float(row["hits_mean_from_tip_cm"]) - (float(row["face_centre_from_tip_cm"]) - 2)) < 0.05
+    for kind, ranking in data["ranking"].items():
+        assert ranking["by"] == "expected value" and sorted(ranking["ranks"]) == [1, 2]
+
+
+def test_json_records_how_it_was_made(compared):
+    data = json.loads((compared / "compare.json").read_text())
+    assert data["status"] == "ok" and data["hits"]["name"] == "small_player"
+    assert "planar" in data["hits"]["across_note"] and data["hits"]["across_sd_cm"] == 2.0
+    prov = data["provenance"]
+    assert {"created", "command", "versions", "hits_file", "rackets"} <= set(prov)
+    assert [r["config_name"] for r in prov["rackets"]] == ["stiff_frame", "fitted_frame"]
+    assert prov["rackets"][1]["config"]["racket"]["length_cm"] == 68.58
+    assert prov["hits_file"]["hits"]["relative_to"] == "face_centre"
+    assert data["rackets"][0]["hits"]["speed_nodes_m_per_s"] == [22.0, 28.0]
+    assert "Simpson" in data["quadrature"]["position"]
+
+
+def test_markdown_states_the_hits_and_one_winner_line_per_criterion(compared):
+    md = (compared / "compare.md").read_text()
+    assert "mean -2 cm from each frame's face centre" in md and "truncated to the strung face" in md
+    assert "recorded only" in md and "22 m/s (50%), 28 m/s (50%)" in md
+    section = md.split("## Who wins")[1].split("\n## ")[0]
+    winners = [line for line in section.splitlines() if line.startswith("- ")]
+    assert [w.split(":")[0] for w in winners] == ["- least vibration (first peak-to-peak of α)",
+                                                  "- least hand shock (peak hand force)", "- most rebound speed"]
+    assert "## Spec sheets side by side" in md and "| swingweight [kg cm²] |" in md
+    assert "![" in md and "compare_curves.png" in md
+
+
+def test_html_is_self_contained(compared):
+    page = (compared / "compare.html").read_text()
+    assert page.count("data:image/png;base64,") == 2
+    assert "<script" not in page and "<link" not in page and not re.search(r"(src|href)=\"https?:", page)
+
+
+def test_no_nan_anywhere(compared):
+    for name in ("compare.csv", "compare.md", "compare.html", "compare.json"):
+        text = (compared / name).read_text()
+        assert not re.search(r"\bnan\b|\binf\b", text, re.IGNORECASE), name
+
+
+def test_the_command_prints_the_table_and_the_winners(compared, capsys, tmp_path):
+    frame = compared.parent / "stiff_frame.yaml"
+    assert main(["compare", str(frame), "--mean-cm", "16", "--sd-cm", "3", "--speed", "25", "--points", "11",
+                 "--out", str(tmp_path / "o")]) == 0
+    out = capsys.readouterr().out
+    assert "expected / p90 (rank)" in out and "least vibration" in out and "wrote " in out
+    assert "mean +16 cm from the tip" in out and "nan" not in out
+    assert json.loads((tmp_path / "o" / "compare.json").read_text())["hits"]["source"] == "command line"
+    assert Path(tmp_path / "o" / "compare.csv").exists()
+
+
+def test_a_racket_that_cannot_be_simulated_leaves_the_others_compared(compared, capsys, tmp_path):
+    """Exit 3: the files are written, the failed racket has status failed, no numbers and no rank."""
+    stubborn = tmp_path / "stubborn.yaml"
+    stubborn.write_text(FRAME.replace("stiff_frame", "stubborn").replace("atol: 1.0e-9}", "atol: 1.0e-9, "
+                                                                         "max_num_steps: 2}"))
+    out = tmp_path / "o"
+    assert main(["compare", str(compared.parent / "stiff_frame.yaml"), str(stubborn), "--points", "11",
+                 "--out", str(out)]) == 3
+    assert "CV_TOO_MUCH_WORK" in capsys.readouterr().out
+    data = json.loads((out / "compare.json").read_text())
+    assert data["status"] == "failed" and "1 racket" in data["message"]
+    ok, failed = data["rackets"]
+    assert ok["status"] == "ok" and failed["status"] == "failed" and "max_num_steps" in failed["message"]
+    assert all(failed["criteria"][k] is None for k in failed["criteria"])
+    assert all(r["ranks"] == [1, None] for r in data["ranking"].values())
+    rows = list(csv.DictReader((out / "compare.csv").open()))
+    assert rows[1]["status"] == "failed" and rows[1]["vibration_expected_rad_per_s2"] == ""
+    assert "Not simulated: stubborn" in (out / "compare.md").read_text()
