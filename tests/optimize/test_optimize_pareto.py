@@ -106,3 +106,16 @@ def test_a_config_without_a_pareto_section_exits_2(tmp_path, capsys):
     assert main(["pareto", str(ROOT / "configs" / "wide_sweetspot.yaml"), "--out", str(tmp_path / "x")]) == 2
     assert "needs a pareto section" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
+
+
+def test_the_chains_give_the_same_front_in_one_process_or_two(front):
+    import copy
+
+    data = copy.deepcopy(ONE)
+    data["design"]["solver"]["workers"] = 2
+    two = pareto_front(from_dict(data), log=lambda *_a: None)
+    data["design"]["solver"]["workers"] = 1
+    one = pareto_front(from_dict(data), log=lambda *_a: None)
+    for a, b in zip(one.points, two.points):
+        assert (a.bound, a.status, a.objective, a.quantity, a.values) == (b.bound, b.status, b.objective, b.quantity,
+                                                                           b.values)

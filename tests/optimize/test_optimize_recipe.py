@@ -92,6 +92,14 @@ def test_the_recipe_is_rounded_within_bounds_and_budget_and_verified_again(small
                    recipe.values)
     assert recipe.verified.objective == pytest.approx(again.objective, rel=1e-9)
     assert recipe.params == params_of_design(r.cfg, recipe.values)
+    # the player's vibration: the default hits, before = the baseline's own quadrature
+    from racketopt.analysis.hits import hit_rule
+    from racketopt.config.hits import default_hits
+
+    rule = hit_rule(default_hits(), r.cfg)
+    before = rule.expected([peak_to_peak_at(r.cfg.params, rule.p, r.cfg.spec, r.cfg.settings)])
+    assert recipe.player["before"]["expected"] == pytest.approx(before, rel=1e-12)
+    assert recipe.player["after"]["p90"] >= recipe.player["after"]["expected"] > 0
     # and its mass is the baseline's plus the rounded lead, by the spec sheet
     assert recipe.spec_after["mass_g"] == pytest.approx(recipe.spec_before["mass_g"] + sum(grams), abs=1e-6)
 

@@ -117,11 +117,16 @@ def test_a_robust_solve_lowers_the_expected_vibration_and_is_verified():
     base = result.baseline_verified.objective
     best = result.optimum_verified.objective
     assert best < base
+    # the verified objective is a fine quadrature of its own: a dense trapezoid agrees
+    x = np.linspace(0.05 - 0.09, 0.05 + 0.09, 721)
+    dens = norm.pdf(x, 0.05, 0.03)
+    f = peak_to_peak_at(result.optimum, x, cfg.spec, cfg.settings)
+    assert best == pytest.approx(np.trapezoid(f * dens, x) / np.trapezoid(dens, x), rel=2e-3)
     # no design of a coarse grid is better than the optimum by more than the tolerance
-    nodes = robust_nodes(cfg)
+    nodes = robust_nodes(cfg, verification=True)
     grid = [(k1, k3) for k1 in np.linspace(5e4, 1.2e5, 5) for k3 in np.linspace(3e4, 1.2e5, 5)]
     scanned = min(float(np.dot(nodes.w_p, peak_to_peak_at(cfg.params.replace(k1=a, k3=b), nodes.p, cfg.spec,
                                                              cfg.settings))) for a, b in grid)
-    assert best <= scanned * (1 + 1e-3)
+    assert best <= scanned * (1 + 2e-2)  # the NLP's 7 nodes, not the verification's 81, were optimised
     again = verify(cfg, result.optimum)
     assert again.objective == pytest.approx(best, rel=1e-9)

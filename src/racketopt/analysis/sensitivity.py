@@ -278,6 +278,8 @@ def local_sensitivities(cfg, params: Params | None = None, points=None, curve=No
     if points is None:
         if cfg.design is not None and cfg.design.objective.p is not None:
             points = [cfg.design.objective.p]
+        elif cfg.design is not None and cfg.design.objective.name == "robust":
+            points = [reference_point(cfg)]
         elif zone is not None:
             points = [float(zone[0]), float(zone[-1])]
         else:

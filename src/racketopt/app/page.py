@@ -35,6 +35,25 @@ def _curve_data(v: Views) -> dict:
     return {"axis": v.axis, "p": v.p, "ptp": v.peak_to_peak / 1e3}
 
 
+def _other_data(v: Views) -> dict:
+    """Shock [N] and power [m/s] curves (nan where not computed: Bokeh leaves a gap)."""
+    nan = np.full(v.p.size, np.nan)
+    return {"axis": v.axis, "shock": v.shock if v.shock is not None else nan,
+            "power": v.power if v.power is not None else nan}
+
+
+def _spot_marks(v: Views) -> dict:
+    def at(values, spot):
+        if spot is None or values is None:
+            return [], []
+        return [spot], [float(np.interp(spot, v.axis, values) if v.axis[0] < v.axis[-1]
+                              else np.interp(spot, v.axis[::-1], values[::-1]))]
+
+    sx, sy = at(v.shock, v.shock_spot)
+    px, py = at(v.power, v.power_spot)
+    return {"shock": {"axis": sx, "y": sy}, "power": {"axis": px, "y": py}}
+
+
 def _numbers_html(rows) -> str:
     cells = []
     for label, base, cur, unit in rows:
@@ -61,6 +80,11 @@ class ExplorerPage:
         self.alpha = ColumnDataSource({"t": v.t_ms, "alpha": v.alpha / 1e3})
         self.spectrum = ColumnDataSource({"f": v.frequency, "a": v.amplitude / 1e3})
         self.shapes = ColumnDataSource(self._shape_data(v))
+        self.others = ColumnDataSource(_other_data(v))
+        self.base_others = ColumnDataSource(_other_data(b))
+        marks = _spot_marks(v)
+        self.shock_spot = ColumnDataSource(marks["shock"])
+        self.power_spot = ColumnDataSource(marks["power"])
         # fixed sizes: a changed text then needs no new layout of the whole page
         self.sweet_text = Div(text=self._spot_text(v), name="sweet_spot", css_classes=["sweet-spot"], width=760,
                               height=24)
@@ -185,7 +209,37 @@ class ExplorerPage:
             shapes.line("rod", f"m{i}", source=self.shapes, color=color, legend_label=f"mode {i + 1}")
         shapes.legend.location = "top_left"
         return Tabs(tabs=[TabPanel(child=column(curve, alpha), title="sweet spot and α(t)"),
-                          TabPanel(child=column(spec_fig, shapes), title="spectrum and modes")])
+                          TabPanel(child=column(spec_fig, shapes), title="spectrum and modes"),
+                          TabPanel(child=self._other_figures(v), title="shock and power")])
+
+    def _other_figures(self, v: Views):
+        """The shock (peak hand force) and power (rebound speed) curves with their sweet spots."""
+        shock = figure(height=260, width=640, title="Shock: peak hand force |c x3'| over the window",
+                       x_axis_label=v.axis_label, y_axis_label="peak hand force [N]", name="shock_figure")
+        shock.line("axis", "shock", source=self.base_others, color=BASELINE, line_dash="dashed", line_width=2,
+                   legend_label="baseline")
+        shock.line("axis", "shock", source=self.others, color="#d62728", line_width=2, legend_label="current")
+        shock.scatter("axis", "y", source=self.shock_spot, size=11, marker="diamond", color="#d62728",
+                      legend_label="shock sweet spot")
+        shock.legend.location = "top_right"
+        shock.legend.background_fill_alpha = 0.6
+        items = [shock]
+        if v.power is not None:
+            power = figure(height=260, width=640, title="Power: rebound speed of the ball",
+                           x_axis_label=v.axis_label, y_axis_label="rebound speed [m/s]", name="power_figure")
+            power.line("axis", "power", source=self.base_others, color=BASELINE, line_dash="dashed", line_width=2,
+                       legend_label="baseline")
+            power.line("axis", "power", source=self.others, color="#2ca02c", line_width=2, legend_label="current")
+            power.scatter("axis", "y", source=self.power_spot, size=11, marker="diamond", color="#2ca02c",
+                          legend_label="power sweet spot")
+            power.legend.location = "bottom_right"
+            power.legend.background_fill_alpha = 0.6
+            items.append(power)
+        else:
+            items.append(Div(text="<p>The power curve (rebound speed) is shown with unilateral contact and the "
+                                  "reciprocal formulation; the paper formulation's rebound speeds are not "
+                                  "physical.</p>", width=640))
+        return column(*items)
 
     def _actions(self):
         default = Path("results") / self.session.baseline.name / "explored.yaml"
@@ -269,6 +323,9 @@ class ExplorerPage:
         self.alpha.data = {"t": v.t_ms, "alpha": v.alpha / 1e3}
         self.spectrum.data = {"f": v.frequency, "a": v.amplitude / 1e3}
         self.shapes.data = self._shape_data(v)
+        self.others.data = _other_data(v)
+        marks = _spot_marks(v)
+        self.shock_spot.data, self.power_spot.data = marks["shock"], marks["power"]
         for span, f in zip(self.mode_spans, v.mode_hz[:3]):
             span.location = float(f)
         self.point_line.location = float(self.session.axis_of(self.session.current, [v.impact_point])[0][0])

@@ -23,7 +23,7 @@ import yaml
 from ..analysis.contact import contact_summary, impact_peak_to_peak
 from ..analysis.modal import free_racket_frequencies, modes
 from ..analysis.spectra import spectrum
-from ..analysis.sweetspot import curve_for_config
+from ..analysis.sweetspots import three_sweet_spots
 from ..config import Config, from_dict, load, loads
 from ..config.customise import LEAD_PREFIX, TENSION, lead_positions, params_of_design, variable_baseline
 from ..config.derived import config_text, derived_config
@@ -77,6 +77,11 @@ class Views:
         Key numbers by label: (value, unit).
     compute_ms : float
         How long the views took to compute [ms].
+    shock, power : ndarray or None
+        Peak hand force [N] and rebound speed [m/s] along the curve's points (power only with
+        unilateral contact and the reciprocal formulation, where it is physical).
+    shock_spot, power_spot : float or None
+        Their sweet spots on the shown axis.
     """
 
     p: np.ndarray
@@ -97,6 +102,10 @@ class Views:
     shapes: np.ndarray
     numbers: dict = field(default_factory=dict)
     compute_ms: float = 0.0
+    shock: np.ndarray | None = None
+    power: np.ndarray | None = None
+    shock_spot: float | None = None
+    power_spot: float | None = None
 
 
 def _set(raw: dict, dotted: str, value) -> None:
@@ -263,17 +272,20 @@ class ExplorerSession:
             return np.asarray(p, dtype=float), "impact point p from G [m]"
         return np.asarray(cfg.racket.geometry.from_tip(p)) * 100, "impact point [cm from the tip]"
 
-    def _curve(self, cfg: Config):
-        """The sweet-spot curve of a design, kept while only the impact point changes."""
+    def _curves(self, cfg: Config):
+        """The sweet-spot curves of a design (vibration and shock from one run; power where it is
+        physical), kept while only the impact point changes."""
         cached = getattr(self, "_curve_cache", None)
         if cached is None or cached[0] is not cfg:
-            self._curve_cache = (cfg, curve_for_config(cfg))
+            kinds = ("shock", "power") if power_shown(cfg) else ("shock",)
+            self._curve_cache = (cfg, three_sweet_spots(cfg, kinds=kinds))
         return self._curve_cache[1]
 
     def views(self, cfg: Config) -> Views:
         """Compute every view of a design (one sweep, one impact, modes, key numbers)."""
         t0 = time.perf_counter()
-        curve = self._curve(cfg)
+        spots = self._curves(cfg)
+        curve = spots.vibration
         lo, hi = cfg.params.rod_range
         point = float(min(max(self.impact_point, lo), hi))
         imp = simulate(cfg.params, point, cfg.spec, cfg.settings)
@@ -309,10 +321,17 @@ class ExplorerSession:
             numbers["string tension"] = (variable_baseline(cfg, TENSION), "lb")
         keep = sp.frequency <= SPECTRUM_MAX_HZ
         every = max(1, imp.t.size // ALPHA_SAMPLES)
+
+        def on_axis(spot):
+            return None if spot is None else float(self.axis_of(cfg, [spot])[0][0])
+
+        shock, power = spots.shock, spots.power
         return Views(curve.p, curve.peak_to_peak, curve.sweet_spot, curve.min_peak_to_peak, curve.width, axis,
                      label, spot_axis, point, imp.t[::every] * 1e3, imp.alpha[::every], sp.frequency[keep],
                      sp.amplitude[keep],
-                     np.asarray(m.frequencies_hz), rod, shapes, numbers, (time.perf_counter() - t0) * 1e3)
+                     np.asarray(m.frequencies_hz), rod, shapes, numbers, (time.perf_counter() - t0) * 1e3,
+                     shock.values, None if power is None else power.values, on_axis(shock.spot),
+                     None if power is None else on_axis(power.spot))
 
     # ------------------------------------------------------------------- outputs
 
@@ -361,6 +380,12 @@ class ExplorerSession:
         for p, a, v, b in zip(cur.p, cur.axis, cur.peak_to_peak, base_at):
             lines.append(f"{p:.6g},{a:.6g},{v:.8g},{'' if np.isnan(b) else format(b, '.8g')}")
         return "\n".join(lines) + "\n"
+
+
+def power_shown(cfg: Config) -> bool:
+    """Whether the explorer shows the power curve: unilateral contact and the reciprocal formulation
+    (the paper formulation's rebound speeds are not physical)."""
+    return cfg.spec.contact == "unilateral" and cfg.spec.formulation == "reciprocal"
 
 
 def parameter_label(name: str) -> str:

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 from ..config import Config, ModelSpec, Params, from_dict
+from ..config.derived import racket_section
+from ..errors import ConfigError
 
 #: Sections of the template copied into the fitted config.
 TEMPLATE_SECTIONS = ("simulation", "sweep", "design")
@@ -11,6 +13,11 @@ TEMPLATE_SECTIONS = ("simulation", "sweep", "design")
 def config_data(template: Config | None, name: str, description: str, spec: ModelSpec, smoothing: float,
                 params: Params, with_design: bool = True) -> dict:
     """Plain config data: the model plus the template's simulation, sweep and design sections.
+
+    A template with a racket section also gives the fitted racket its frame (geometry spelled
+    out, without the spec sheet: the fitted parameters replace it), so that the fitted racket
+    is placed in cm from the tip by ``spec`` and ``compare``; when the fitted rod no longer fits
+    on that frame, the racket section is left out.
 
     Parameters
     ----------
@@ -46,5 +53,12 @@ def config_data(template: Config | None, name: str, description: str, spec: Mode
         for section in TEMPLATE_SECTIONS:
             if section in template.raw and (section != "design" or with_design):
                 data[section] = template.raw[section]
+    if template is not None and template.racket is not None:
+        with_racket = {**data, "racket": racket_section(template)}
+        try:
+            from_dict(with_racket, source="fitted config")
+            return with_racket
+        except ConfigError:
+            pass  # the fitted rod leaves the frame: no racket section
     from_dict(data, source="fitted config")  # validate (raises ConfigError)
     return data

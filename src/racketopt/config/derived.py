@@ -35,14 +35,24 @@ def derived_config(cfg, params: Params, tension_lb: float | None, name: str, des
     raw["description"] = description
     model = raw.setdefault("model", {})
     model["params"] = {k: float(v) for k, v in params.as_dict().items()}
-    g = cfg.racket.geometry
-    racket = raw.setdefault("racket", {})
-    racket.pop("spec", None)
-    racket.update({"length_cm": g.length * 100, "tip_end": g.tip_end, "g_from_butt_cm": g.g_from_butt * 100,
-                   "grip_from_butt_cm": g.grip_from_butt * 100, "hand_from_butt_cm": g.hand_from_butt * 100})
+    racket = raw["racket"] = racket_section(cfg)
     if tension_lb is not None:
         racket["string_tension_lb"] = float(tension_lb)
     return raw
+
+
+def racket_section(cfg) -> dict:
+    """``cfg``'s racket section as plain data, its geometry spelled out and without a spec sheet.
+
+    For a racket whose lumped parameters are given (or fitted) rather than computed from the
+    spec sheet: G, the grip mass and the hand stay where ``cfg`` put them.
+    """
+    racket = copy.deepcopy(cfg.raw.get("racket") or {})
+    racket.pop("spec", None)
+    g = cfg.racket.geometry
+    racket.update({"length_cm": g.length * 100, "tip_end": g.tip_end, "g_from_butt_cm": g.g_from_butt * 100,
+                   "grip_from_butt_cm": g.grip_from_butt * 100, "hand_from_butt_cm": g.hand_from_butt * 100})
+    return racket
 
 
 def config_text(data: dict, header: list[str]) -> str:

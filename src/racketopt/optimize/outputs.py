@@ -147,7 +147,8 @@ def write_recipe(out: Path, cfg: Config, result: SolveResult, recipe: Recipe):
             f"rounded to {cfg.design.recipe.resolution_g:g} g and {cfg.design.recipe.tension_resolution_lb:g} lb",
             "- result.json holds the numbers, the verification and the provenance"]
     write_text(out / "recipe.md", recipe_markdown(cfg.name, recipe.lead, recipe.tension, recipe.spec_before,
-                                                  recipe.spec_after, verdict, made, cfg.spec.formulation))
+                                                  recipe.spec_after, verdict, made, cfg.spec.formulation,
+                                                  recipe.player))
     tension = recipe.tension["lb"] if recipe.tension else None
     data = derived_config(cfg, recipe.params, tension, f"{cfg.name}_customised",
                           f"{cfg.name} after the recipe: " + one_line(recipe.lead, recipe.tension))

@@ -2,10 +2,12 @@
 
 The design problem's objective f is minimised while one of its bounds (the config's
 ``pareto.bound``) takes the values of the sweep. The bound is already an NLP parameter of the
-built problem (:func:`racketopt.optimize.nlp.build_problem`), so the front reuses one IPOPT
-solver: the first point is a multi-start solve, each next point starts from its neighbour's
-optimum (warm start), and a point whose warm start fails is tried again from the problem's
-starts.
+built problem (:func:`racketopt.optimize.nlp.build_problem`), so one IPOPT solver serves a
+chain of points: its first point is a multi-start solve, each next point starts from its
+neighbour's primal-dual solution (warm start), and a point whose warm start fails is tried
+again from the neighbour's design and the problem's starts. The front is two chains, one from
+each end of the sweep toward the middle (in two processes with ``design.solver.workers`` > 1,
+the same points either way).
 
 Each optimum is verified independently (finer samples, tighter tolerances, exact contact law)
 with the bound at its value. The second objective is the verified value of the quantity the
@@ -21,6 +23,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -31,8 +34,9 @@ from ..config.params import Params
 from ..config.schema import Config
 from ..errors import IntegrationError, SolveError
 from .nlp import baseline_scale, build_problem
-from .solver import run_start, starting_points
+from .solver import fresh_problem, run_start, starting_points
 from .verification import verify
+from .workers import run_calls, worker_count, worker_pool
 
 
 @dataclass
@@ -205,8 +209,70 @@ def finite_difference_slopes(points: list[FrontPoint]) -> None:
         p.slope_fd = float(s)
 
 
+def _chain(cfg: Config, scale: float, level: float, values: list[float], first: int) -> list[FrontPoint]:
+    """The points of one chain, in its order: a multi-start solve at the first, warm starts after.
+
+    Runs on problems built afresh (the CasADi function caches cleared first), so that a chain
+    gives the same points in whichever process it runs and whatever ran before it.
+    """
+    bound = cfg.pareto.bound
+    record_name, _better = bound_quantity(bound)
+    problem = fresh_problem(cfg, scale)
+    warm = build_problem(cfg, scale, WARM_START)
+    k = problem.p_names.index(bound)
+    starts = starting_points(cfg)
+    points: list[FrontPoint] = []
+    previous: _Run | None = None
+    for i, value in enumerate(values):
+        p_values = problem.p_values.copy()
+        p_values[k] = value
+        run = _warm_run(warm, previous, p_values) if previous is not None else None
+        if run is None:  # the first point, or the warm start failed: the problem's own starts
+            tries = list(starts) if previous is None else [_z_of(problem, previous.design), *starts]
+            runs = [r for r in (_cold_run(problem, z0, p_values, first + i) for z0 in tries) if r is not None]
+            run = min(runs, key=lambda r: r.objective) if runs else None
+        if run is None:
+            points.append(FrontPoint(value, "failed", {}, cfg.params, None, None, None, 0,
+                                     message="IPOPT did not succeed from the neighbour or from any start"))
+            continue
+        bounded = dataclasses.replace(cfg, design=dataclasses.replace(
+            cfg.design, constraints=with_bound(cfg.design.constraints, bound, value)))
+        params = params_of_design(cfg, run.design)
+        slope = float(-problem.objective_unit_scale * run.lam_p[k])
+        previous = run
+        try:
+            ver = verify(bounded, params, level, run.design)
+        except IntegrationError as exc:
+            points.append(FrontPoint(value, "unverified", dict(run.design), params, None, None, slope,
+                                     run.iterations, message=f"the verification could not run: {exc}"))
+            continue
+        rec = _record(ver, record_name)
+        status = "optimal" if ver.feasible else "unverified"
+        bad = [r["name"] for r in ver.constraints if not r["holds"]]
+        message = "" if ver.feasible else "the verified design violates " + ", ".join(bad)
+        if ver.feasible and rec is not None and not rec["active"]:
+            message = "the bound is not active here: the point is the optimum without it"
+        points.append(FrontPoint(value, status, dict(run.design), params, ver.objective,
+                                 None if rec is None else float(rec["value"]), slope, run.iterations,
+                                 message=message))
+    return points
+
+
+def chains(values) -> list[tuple[list[float], int]]:
+    """The front's two chains: its first half from the first value up, its second half from the
+    last value down (each with the index of its first point)."""
+    values = list(values)
+    half = (len(values) + 1) // 2
+    return [(values[:half], 0), (values[half:][::-1], half)]
+
+
 def pareto_front(cfg: Config, log=print) -> Front:
     """The front of ``cfg``'s objective against its ``pareto.bound`` (see the module docstring).
+
+    The front is two chains of warm starts, one from each end toward the middle: each chain
+    starts with a multi-start solve at its end of the sweep, which also guards the other half
+    against a chain stuck on one branch of a non-convex front. With ``design.solver.workers``
+    above 1 the two chains run in two processes; the points are the same either way.
 
     Raises
     ------
@@ -225,53 +291,34 @@ def pareto_front(cfg: Config, log=print) -> Front:
         raise SolveError(f"the baseline design cannot be simulated: {exc}") from None
     level = base_verified.sweet_spot.level
     base_record = _record(base_verified, record_name)
-    problem = build_problem(cfg, scale)
-    warm = build_problem(cfg, scale, WARM_START)
-    k = problem.p_names.index(bound)
-    starts = starting_points(cfg)
-    points: list[FrontPoint] = []
-    previous: _Run | None = None
-    unit = ""
-    for i, value in enumerate(cfg.pareto.values):
-        p_values = problem.p_values.copy()
-        p_values[k] = value
-        run = _warm_run(warm, previous, p_values) if previous is not None else None
-        if run is None:  # the first point, or the warm start failed: the problem's own starts
-            tries = list(starts) if previous is None else [_z_of(problem, previous.design), *starts]
-            runs = [r for r in (_cold_run(problem, z0, p_values, i) for z0 in tries) if r is not None]
-            run = min(runs, key=lambda r: r.objective) if runs else None
-        bounded = dataclasses.replace(cfg, design=dataclasses.replace(
-            cfg.design, constraints=with_bound(cfg.design.constraints, bound, value)))
-        if run is None:
-            points.append(FrontPoint(value, "failed", {}, cfg.params, None, None, None, 0,
-                                     message="IPOPT did not succeed from the neighbour or from any start"))
-            log(f"  point {i + 1}/{len(cfg.pareto.values)}: {bound} = {value:g}: failed")
-            continue
-        params = params_of_design(cfg, run.design)
-        slope = float(-problem.objective_unit_scale * run.lam_p[k])
+    parts = [c for c in chains(cfg.pareto.values) if c[0]]
+    calls = [(_chain, (cfg, scale, level, values, first)) for values, first in parts]
+    workers = worker_count(cfg.design.solver.workers, len(calls))
+    log(f"  {len(cfg.pareto.values)} points in {len(calls)} chains from the ends"
+        + (f" on {workers} processes" if workers > 1 else ""))
+    if workers == 1:
+        results = [fn(*args) for fn, args in calls]
+    else:
         try:
-            ver = verify(bounded, params, level, run.design)
-        except IntegrationError as exc:
-            points.append(FrontPoint(value, "unverified", dict(run.design), params, None, None, slope,
-                                     run.iterations, message=f"the verification could not run: {exc}"))
-            continue
-        rec = _record(ver, record_name)
-        unit = rec["unit"] if rec else unit
-        status = "optimal" if ver.feasible else "unverified"
-        bad = [r["name"] for r in ver.constraints if not r["holds"]]
-        message = "" if ver.feasible else "the verified design violates " + ", ".join(bad)
-        if ver.feasible and rec is not None and not rec["active"]:
-            message = "the bound is not active here: the point is the optimum without it"
-        points.append(FrontPoint(value, status, dict(run.design), params, ver.objective,
-                                 None if rec is None else float(rec["value"]), slope, run.iterations,
-                                 message=message))
-        previous = run
-        log(f"  point {i + 1}/{len(cfg.pareto.values)}: {bound} = {value:g}: {status}, objective "
-            f"{ver.objective:.6g}, {record_name} {points[-1].quantity:.6g}, {run.iterations} iterations")
+            with worker_pool(workers - 1) as pool:
+                results = run_calls(pool, workers - 1, calls)
+        except BrokenProcessPool as exc:
+            raise SolveError(f"a worker process of the front died ({exc}); design.solver.workers: 1 runs the "
+                             "chains in this process") from None
+    points = results[0] + (results[1][::-1] if len(results) > 1 else [])
+    for i, p in enumerate(points):
+        if p.status == "failed":
+            log(f"  point {i + 1}/{len(points)}: {bound} = {p.bound:g}: failed")
+        else:
+            log(f"  point {i + 1}/{len(points)}: {bound} = {p.bound:g}: {p.status}, objective "
+                f"{_short(p.objective)}, {record_name} {_short(p.quantity)}, {p.iterations} iterations")
     mark_dominance(points, better)
     finite_difference_slopes(points)
-    o = cfg.design.objective
-    unit_of_objective = objective_unit(o)
+    unit = next((r["unit"] for r in base_verified.constraints if r["name"] == record_name), "")
     return Front(cfg, bound, record_name, better, points, base_verified.objective,
-                 None if base_record is None else float(base_record["value"]), unit_of_objective,
-                 unit or (base_record or {}).get("unit", ""), time.perf_counter() - t0)
+                 None if base_record is None else float(base_record["value"]), objective_unit(cfg.design.objective),
+                 unit, time.perf_counter() - t0)
+
+
+def _short(x) -> str:
+    return "-" if x is None else f"{x:.6g}"

@@ -13,7 +13,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..analysis.hits import hit_rule
 from ..analysis.specsheet import spec_sheet
+from ..analysis.sweetspot import peak_to_peak_at
+from ..config.hits import default_hits
 from ..config.customise import LEAD_PREFIX, TENSION, lead_positions, params_of_design, variable_baseline
 from ..config.params import Params
 from ..config.schema import Config
@@ -42,6 +45,9 @@ class Recipe:
         Why the verification could not run ("" when it did).
     spec_before, spec_after : dict
         Spec sheets (``racketopt spec --json``) of the baseline and of the rounded design.
+    player : dict
+        The player's expected and 90th-percentile first peak-to-peak [rad/s^2] before and
+        after, and the hits they are taken over.
     """
 
     lead: list
@@ -52,6 +58,7 @@ class Recipe:
     failure: str
     spec_before: dict
     spec_after: dict
+    player: dict | None = None
 
     @property
     def lead_total_g(self) -> float:
@@ -67,7 +74,7 @@ class Recipe:
                                                     "constraints": v.constraints,
                                                     "sweet_spot": v.sweet_spot.as_dict()},
                 "verification_failure": self.failure or None,
-                "spec_before": self.spec_before, "spec_after": self.spec_after,
+                "spec_before": self.spec_before, "spec_after": self.spec_after, "player": self.player,
                 "units": {"grams": "g", "lb": "lb"}}
 
 
@@ -135,4 +142,25 @@ def make_recipe(cfg: Config, values: dict, level: float | None = None, baseline_
     vib = None if verified is None else verified.sweet_spot
     before = baseline_spec if baseline_spec is not None else spec_sheet(cfg).as_json()
     after = spec_sheet(cfg, params, vibration=vib).as_json()
-    return Recipe(lead, tension, rounded, params, verified, failure, before, after)
+    return Recipe(lead, tension, rounded, params, verified, failure, before, after, player_vibration(cfg, params))
+
+
+def player_vibration(cfg: Config, params: Params) -> dict:
+    """The player's expected and 90th-percentile first peak-to-peak, baseline and customised.
+
+    The hits are the robust objective's when the design problem has one, else hits around the
+    centre of the strings with a 3 cm spread at the config's ball speed
+    (:func:`racketopt.config.hits.default_hits`); 81 composite-Simpson nodes, each simulated
+    (:mod:`racketopt.analysis.hits`).
+    """
+    o = cfg.design.objective
+    hits = o.robust.hits if o.name == "robust" and o.robust.hits is not None else default_hits()
+    rule = hit_rule(hits, cfg)
+    out = {"hits": hits.as_dict(), "units": "rad/s^2"}
+    if hits.source == "command line":
+        out["hits"]["name"] = "the default hits around the centre of the strings"
+    for label, design in (("before", cfg.params), ("after", params)):
+        values = [peak_to_peak_at(design.replace(v0=float(v)), rule.p, cfg.spec, cfg.settings)
+                  for v in rule.speed.nodes]
+        out[label] = {"expected": rule.expected(values), "p90": rule.percentile(values, 0.9)}
+    return out

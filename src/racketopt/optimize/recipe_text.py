@@ -73,8 +73,25 @@ def notes(sheet: dict) -> list[str]:
     return [f"- {m}" for m in sheet.get("messages", [])]
 
 
+def player_lines(player: dict | None) -> list[str]:
+    """The player's expected vibration before and after, as a table."""
+    if not player:
+        return []
+    h = player["hits"]["along"]
+    where = (f"normal, mean {h['mean_cm']:g} cm, sd {h['sd_cm']:g} cm" if h["kind"] == "normal"
+             else f"uniform over {h['range_cm'][0]:g} to {h['range_cm'][1]:g} cm")
+    origin = "from the face centre" if h["relative_to"] == "face_centre" else "from the tip"
+    b, a = player["before"], player["after"]
+    rows = ["## The player's vibration", "", f"Over the player's hits ({where} {origin}; "
+            f"{player['hits']['name']}): first peak-to-peak of α [rad/s²].", "",
+            "| | before | after | change |", "|---|---:|---:|---:|"]
+    for key, label in (("expected", "expected"), ("p90", "90th percentile")):
+        rows.append(f"| {label} | {b[key]:,.0f} | {a[key]:,.0f} | {(a[key] - b[key]) / b[key] * 100:+.1f} % |")
+    return rows + [""]
+
+
 def recipe_markdown(title: str, lead: list, tension: dict | None, before: dict, after: dict,
-                    verdict: list[str], made: list[str], formulation: str) -> str:
+                    verdict: list[str], made: list[str], formulation: str, player: dict | None = None) -> str:
     """recipe.md: the steps, the spec sheet and sweet spots before and after, the verification, provenance."""
     lines = [f"# Recipe: {title}", "", "## What to do", ""]
     lines += [f"{i}. {step}" for i, step in enumerate(instructions(lead, tension), 1)]
@@ -86,7 +103,7 @@ def recipe_markdown(title: str, lead: list, tension: dict | None, before: dict, 
     columns = [("before", before), ("after", after)]
     lines += ["", "## Spec sheet before and after", "", *spec_table(columns),
               "", "## The three sweet spots", "", *spots_table(columns, 0, formulation), "", *notes(after),
-              "", "## Verified", "", *verdict, "", "## How this was made", "", *made, ""]
+              "", *player_lines(player), "## Verified", "", *verdict, "", "## How this was made", "", *made, ""]
     return "\n".join(lines)
 
 

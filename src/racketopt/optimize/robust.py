@@ -72,9 +72,20 @@ class RobustNodes:
         return np.outer(self.w_s, self.w_p)
 
 
-def robust_nodes(cfg) -> RobustNodes:
-    """The nodes and weights of ``cfg``'s robust objective (positions on its rod, speeds)."""
+#: Composite-Simpson position nodes of the verification's quadrature (independent of the NLP's nodes).
+VERIFY_POINTS = 81
+
+
+def robust_nodes(cfg, verification: bool = False) -> RobustNodes:
+    """The nodes and weights of ``cfg``'s robust objective (positions on its rod, speeds).
+
+    ``verification``: instead of the NLP's Gauss-Legendre nodes, :data:`VERIFY_POINTS` composite
+    Simpson nodes over the same range (and the same speeds). An optimiser can exploit the error
+    of its own few nodes (put the curve's dip between them); the verified objective is taken on
+    this finer, independent rule.
+    """
     r = cfg.design.objective.robust
+    method, n = ("simpson", VERIFY_POINTS) if verification else ("gauss", r.points)
     lo, hi = cfg.params.rod_range
     if r.hits is not None:
         rule = hit_rule(r.hits, cfg, points=3, speed_points=r.speed_points, method="gauss")  # validates, places
@@ -82,17 +93,17 @@ def robust_nodes(cfg) -> RobustNodes:
         along = r.hits.along.on_racket(rule.face_centre_cm)
         if along.kind == "normal":
             a, b = max(face_lo, along.mean_cm - SDS * along.sd_cm), min(face_hi, along.mean_cm + SDS * along.sd_cm)
-            pos = normal_rule(along.mean_cm, along.sd_cm, a, b, r.points, "gauss")
+            pos = normal_rule(along.mean_cm, along.sd_cm, a, b, n, method)
         else:
-            pos = uniform_rule(*along.range_cm, r.points, "gauss")
+            pos = uniform_rule(*along.range_cm, n, method)
         g = cfg.racket.geometry
         p = np.asarray(g.p_of(g.length - pos.nodes / 100), dtype=float)
         return RobustNodes(p, pos.weights, rule.speed.nodes, rule.speed.weights)
     kind, a, b = r.p_m
     if kind == "normal":
-        pos = normal_rule(a, b, max(lo, a - SDS * b), min(hi, a + SDS * b), r.points, "gauss")
+        pos = normal_rule(a, b, max(lo, a - SDS * b), min(hi, a + SDS * b), n, method)
     else:
-        pos = uniform_rule(a, b, r.points, "gauss")
+        pos = uniform_rule(a, b, n, method)
     return RobustNodes(pos.nodes, pos.weights, np.array([cfg.params.v0]), np.array([1.0]))
 
 

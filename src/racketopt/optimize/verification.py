@@ -80,8 +80,8 @@ def verify(cfg: Config, params: Params, level: float | None = None, values: dict
     if o.name == "wide_sweet_spot":
         w = np.ones(points.size) if o.weights is None else np.array(o.weights)
         objective = float(pp.max()) if o.measure == "worst" else float(np.dot(w / w.sum(), pp))
-    elif o.name == "robust":  # every speed node integrated on its own, with the exact contact law
-        nodes = robust_nodes(cfg)
+    elif o.name == "robust":  # a finer rule than the NLP's; every speed on its own, exact contact law
+        nodes = robust_nodes(cfg, verification=True)
         node_values = verified_values(params, nodes, o.robust, cfg.spec, fine)
         objective = statistic(node_values, nodes, o.robust)
     elif o.name == "place_sweet_spot" and o.keep == "baseline":
@@ -126,7 +126,7 @@ def verify(cfg: Config, params: Params, level: float | None = None, values: dict
         record(name, _or_nan(located[o.kind]), o.p - 0.005, o.p + 0.005, "m")
     for i, w in enumerate(c.sweet_spot_windows):  # the re-located spot must lie in its window
         record(f"sweet_spot_window_{i + 1}_{w.kind}", _or_nan(located[w.kind]), *w.interval, "m")
-    if o.name == "robust":  # rebound speeds exist only where the ball left the strings
+    if o.name == "robust" and not np.all(np.isfinite(node_values)):  # no rebound where the ball stayed on
         record("robust_nodes_defined", float(np.mean(np.isfinite(node_values))), 1.0, None, "fraction")
     record_spec(record, cfg, params, values or {})
     # bounds hold by construction; "active" for bounds means at a bound

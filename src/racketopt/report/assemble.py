@@ -231,8 +231,7 @@ def _impact_mean(cfg: Config) -> float:
     if cfg.report.impact_mean is not None:
         return float(cfg.report.impact_mean)
     if cfg.design is not None:
-        o = cfg.design.objective
-        return float(o.p if o.p is not None else 0.5 * (o.zone[0] + o.zone[1]))
+        return reference_point(cfg)  # p*, the zone's centre, or the centre of a robust objective's hits
     return float(cfg.p)
 
 
@@ -368,7 +367,9 @@ def points_of_interest(cfg: Config, baseline_curve) -> list[tuple[str, float]]:
     """(name, p [m]) of the impact points shown beside the sweet spot, at least 1 mm apart."""
     if cfg.design is not None:
         o = cfg.design.objective
-        if o.zone is not None:
+        if o.name == "robust":
+            pts = [("centre of the player's hits", reference_point(cfg))]
+        elif o.zone is not None:
             pts = [("zone start", o.zone[0]), ("zone end", o.zone[1])]
         else:
             pts = [("target p*" if o.name == "place_sweet_spot" else "p*", o.p)]

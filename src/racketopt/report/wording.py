@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 from ..config import PARAM_NAMES, Config
+from ..config.design import objective_unit
 from ..units import fmt
 
 #: Parameters left out of the "most influential" rankings (conditions of play, not racket design).
@@ -97,6 +98,12 @@ def objective_noun(cfg: Config) -> tuple[str, str]:
     if cfg.design is None:
         return "", ""
     o = cfg.design.objective
+    if o.name == "robust":
+        r = o.robust
+        stat = "expected" if r.statistic == "mean" else f"CVaR {r.level:g} (mean of the worst {1 - r.level:.0%} of the hits)"
+        what = {"vibration": "first peak-to-peak", "shock": "peak hand force", "rebound_speed": "rebound speed",
+                "e_apparent": "e_A"}[r.quantity]
+        return f"{stat} {what} over the player's hits", objective_unit(o)
     if o.name == "wide_sweet_spot":
         what = "worst" if o.measure == "worst" else "weighted mean"
         return f"{what} first peak-to-peak over the zone [{o.zone[0]:g}, {o.zone[1]:g}] m", "rad/s^2"
