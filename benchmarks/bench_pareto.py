@@ -47,7 +47,7 @@ from pymoo.optimize import minimize  # noqa: E402
 from pymoo.termination import get_termination  # noqa: E402
 
 from racketopt.analysis import peak_to_peak_at  # noqa: E402
-from racketopt.analysis.sweetspots import rebound_speeds  # noqa: E402
+from racketopt.simulation.impacts import simulate_many  # noqa: E402
 from racketopt.config import load, objective_points, reference_point  # noqa: E402
 from racketopt.config.params import PARAM_NAMES  # noqa: E402
 from racketopt.model.frequencies import natural_frequencies_expr  # noqa: E402
@@ -89,8 +89,9 @@ class RacketFront(Problem):
             m3 = values["m3"]
             params = self.cfg.params.replace(**{**values, "m3": min(max(m3, 1e-3), 10.0)})
             ptp = peak_to_peak_at(params, self.points, self.cfg.spec, self.settings)
-            rebound = rebound_speeds(params, self.points, self.cfg.spec, self.settings)
-            worst, least = float(np.max(ptp)), float(np.min(rebound)) if np.all(np.isfinite(rebound)) else 0.0
+            impacts = simulate_many(params, self.points, self.cfg.spec, self.settings, t_end=self.settings.window)
+            rebound = np.array([-imp.state("v1")[-1] for imp in impacts])
+            worst, least = float(np.max(ptp)), float(np.min(rebound))
             f1 = float(np.asarray(self.freq(params.as_list())).ravel()[0])
             F.append([worst, -least])
             G.append([self.m3_bounds[0] - m3, m3 - self.m3_bounds[1], 60.0 - f1])

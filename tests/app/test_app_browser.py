@@ -7,11 +7,13 @@ installs it).
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -37,8 +39,9 @@ def _free_port() -> int:
 
 def _serve(config: Path):
     port = _free_port()
+    log = tempfile.TemporaryFile("w+")  # not a pipe: a server that logs much would block on a full one
     proc = subprocess.Popen([sys.executable, "-m", "racketopt", "explore", str(config),
-                             "--port", str(port), "--no-browser"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             "--port", str(port), "--no-browser"], stdout=log, stderr=subprocess.STDOUT,
                             text=True, cwd=ROOT)
     deadline = time.time() + 60
     while time.time() < deadline:
@@ -48,13 +51,17 @@ def _serve(config: Path):
         time.sleep(0.2)
     else:
         proc.kill()
-        pytest.fail(f"the explorer did not start: {proc.stdout.read()}")
-    yield f"http://127.0.0.1:{port}/"
-    proc.terminate()
+        log.seek(0)
+        pytest.fail(f"the explorer did not start: {log.read()}")
     try:
-        proc.wait(timeout=10)
-    except subprocess.TimeoutExpired:
-        proc.kill()
+        yield f"http://127.0.0.1:{port}/"
+    finally:  # also when the generator is closed early
+        proc.terminate()
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+        log.close()
 
 
 @pytest.fixture(scope="module")
@@ -88,8 +95,8 @@ RACKET = ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml"
 
 @pytest.fixture(scope="module")
 def racket_page(browser):
-    for url in _serve(RACKET):
-        yield from _open(browser, url)
+    with contextlib.closing(_serve(RACKET)) as served:  # the server stops with the fixture
+        yield from _open(browser, next(served))
 
 
 def _spot(page) -> str:

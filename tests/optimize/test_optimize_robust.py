@@ -12,6 +12,7 @@ from scipy.stats import norm
 
 from racketopt.analysis import peak_to_peak_at
 from racketopt.analysis.hits import normal_rule
+from racketopt.analysis.sweetspots import rebound_speeds
 from racketopt.config import from_dict, loads
 from racketopt.config.settings import SimSettings
 from racketopt.optimize import solve, verify
@@ -88,7 +89,7 @@ def test_the_nlp_objective_is_the_verified_one_and_its_gradient_the_finite_diffe
     grad = f.factory("grad", ["i0", "i1"], ["grad:o0:i0"])
     for z in ([0.3, 0.6], [0.7, 0.2]):
         z = np.array(z)
-        u, low = (np.asarray(a).ravel() for a in evaluate(problem.init_slacks, z, problem.p_values))
+        u, low, _rest = (np.asarray(a).ravel() for a in evaluate(problem.init_slacks, z, problem.p_values))
         # the CVaR variable t at its minimiser: one of the node values (the objective is convex and
         # piecewise linear in t, up to the softplus)
         spreads = u - low
@@ -130,3 +131,34 @@ def test_a_robust_solve_lowers_the_expected_vibration_and_is_verified():
     assert best <= scanned * (1 + 2e-2)  # the NLP's 7 nodes, not the verification's 81, were optimised
     again = verify(cfg, result.optimum)
     assert again.objective == pytest.approx(best, rel=1e-9)
+
+
+CONSTRAINED = {
+    "name": "robust_constraints",
+    "model": {"formulation": "paper", "contact": "unilateral"},
+    "simulation": {"window": 0.005, "rtol": 1e-8, "atol": 1e-10},
+    "design": {"variables": {"k1": [5e4, 1.2e5], "k2": [1.4e5, 4.2e5], "k3": [3e4, 1.2e5]},
+               "objective": {"name": "min_peak", "p": 0.12},
+               "constraints": {"robust": [
+                   {"quantity": "vibration", "statistic": "cvar", "level": 0.8, "max": 5000, "points": 5,
+                    "p_m": {"mean": 0.05, "sd": 0.03}},
+                   {"quantity": "rebound_speed", "min": 19.0, "points": 5, "p_m": {"mean": 0.05, "sd": 0.03}}]},
+               "solver": {"starts": 1, "samples": 151}},
+}
+
+
+def test_a_robust_constraint_holds_on_its_nodes_and_on_the_verifications_finer_rule():
+    cfg = from_dict(CONSTRAINED)
+    result = solve(cfg, log=lambda *_a: None)
+    assert result.status == "optimal", result.message
+    records = {c["name"]: c for c in result.optimum_verified.constraints}
+    assert records["robust_1_vibration"]["holds"] and records["robust_2_rebound_speed"]["holds"]
+    (cap_rule, _lo, cap), (floor_rule, floor, _hi) = cfg.design.constraints.robust
+    # on the NLP's own nodes, integrated directly: the cap is active (the softplus over-estimates: below it)
+    nodes = robust_nodes(cfg, robust=cap_rule)
+    on_nodes = cvar(peak_to_peak_at(result.optimum, nodes.p, cfg.spec, cfg.settings), nodes.w_p, 0.8)
+    assert 0.97 * cap <= on_nodes <= cap * (1 + 1e-3)
+    # the expected rebound speed, directly: at least the floor
+    nodes = robust_nodes(cfg, robust=floor_rule)
+    expected = float(np.dot(nodes.w_p, rebound_speeds(result.optimum, nodes.p, cfg.spec, cfg.settings)))
+    assert expected >= floor * (1 - 1e-3)

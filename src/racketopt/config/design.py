@@ -8,11 +8,15 @@ are taken (:func:`reference_point`), and the names of the constraint bounds
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-OBJECTIVES = ("min_peak", "wide_sweet_spot", "place_sweet_spot")
+if TYPE_CHECKING:
+    from .robust import Robust
+
+OBJECTIVES = ("min_peak", "wide_sweet_spot", "place_sweet_spot", "robust")
 MEASURES = ("worst", "mean")
 KEEP = ("baseline", "quiet")
 #: The three sweet spots: least first peak-to-peak, least peak hand force, largest rebound speed.
@@ -58,6 +62,9 @@ class Objective:
         first peak-to-peak), ``shock`` (the least peak hand force over the window) or
         ``power`` (the largest rebound speed; unilateral contact). ``keep: quiet`` always
         means the least vibration at p*.
+    robust : Robust or None
+        ``robust``: the quantity, statistic and hit distribution
+        (:class:`racketopt.config.robust.Robust`).
     """
 
     name: str
@@ -69,6 +76,7 @@ class Objective:
     keep: str = "baseline"
     neighbour: float = 0.0025
     kind: str = "vibration"
+    robust: "Robust | None" = None
 
 
 @dataclass(frozen=True)
@@ -123,6 +131,9 @@ class Constraints:
         (:data:`racketopt.config.spec_quantities.SPEC_QUANTITIES`); a target is min = max.
     lead_total_max_g : float or None
         Most lead [g] over all positions together.
+    robust : tuple
+        ``(Robust, min, max)``: statistics over the player's hits with a bound each
+        (:func:`racketopt.config.robust.parse_robust_constraints`).
     """
 
     total_mass: float | None = None
@@ -133,6 +144,7 @@ class Constraints:
     sweet_spot_windows: tuple[SpotWindow, ...] = ()
     spec: tuple[tuple[str, float | None, float | None], ...] = ()
     lead_total_max_g: float | None = None
+    robust: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -156,6 +168,9 @@ class SolverSettings:
     verify_refine : int
         The verification uses ``verify_refine`` times more samples and 100x tighter
         tolerances.
+    workers : int
+        Worker processes for the starts (0 = one per core; 1 = the starts one after the other
+        in this process). The result does not depend on it.
     """
 
     starts: int = 4
@@ -165,6 +180,7 @@ class SolverSettings:
     samples: int = 251
     hessian: str = "limited-memory"
     verify_refine: int = 2
+    workers: int = 0
 
 
 @dataclass(frozen=True)
@@ -214,18 +230,92 @@ def bound_names(constraints: Constraints) -> list[str]:
     for name, lo, hi in constraints.spec:
         names += [f"spec_{name}_min"] * (lo is not None) + [f"spec_{name}_max"] * (hi is not None)
     names += ["lead_total_max_g"] * (constraints.lead_total_max_g is not None)
+    for i, (r, lo, _hi) in enumerate(constraints.robust):
+        names.append(f"robust_{i + 1}_{r.quantity}_{'min' if lo is not None else 'max'}")
     return names
 
 
+#: Units of the quantities of a robust objective.
+ROBUST_UNITS = {"vibration": "rad/s^2", "shock": "N", "rebound_speed": "m/s", "e_apparent": ""}
+
+
+def objective_unit(objective: Objective) -> str:
+    """The unit of a design problem's verified objective."""
+    if objective.name == "robust":
+        return ROBUST_UNITS[objective.robust.quantity]
+    if objective.name == "place_sweet_spot" and objective.keep == "baseline":
+        return "sum of squared relative changes"
+    return "rad/s^2"
+
+
+def bound_quantity(name: str) -> tuple[str, str]:
+    """The verified quantity a bound limits and which way is better.
+
+    Returns
+    -------
+    (str, str)
+        The name of the constraint record of :func:`racketopt.optimize.verify` (``rebound_speed``,
+        ``spec_swingweight_kgcm2``, ...) and ``"max"`` when a larger value is better (the bound
+        is a minimum) or ``"min"`` (the bound is a maximum).
+    """
+    if name == "total_mass":
+        return "total_mass", "min"
+    if name == "lead_total_max_g":
+        return "lead_total_g", "min"
+    stem, _, side = name.rpartition("_")
+    if side not in ("min", "max") or not stem:
+        raise KeyError(name)
+    return stem, "max" if side == "min" else "min"
+
+
+def with_bound(constraints: Constraints, name: str, value: float) -> Constraints:
+    """The constraints with one bound (a name of :func:`bound_names`) set to ``value``."""
+    if name not in bound_names(constraints):
+        raise KeyError(name)
+    if name == "total_mass":
+        return replace(constraints, total_mass=value)
+    if name == "lead_total_max_g":
+        return replace(constraints, lead_total_max_g=value)
+    simple = {"rebound_speed_min": "rebound_speed_min", "e_apparent_min": "e_apparent_min",
+              "hand_force_max": "hand_force_max"}
+    if name in simple:
+        return replace(constraints, **{simple[name]: value})
+    stem, _, side = name.rpartition("_")
+    if stem.startswith("robust_"):
+        i = int(stem.split("_")[1]) - 1
+        items = list(constraints.robust)
+        r, lo, hi = items[i]
+        items[i] = (r, value, None) if side == "min" else (r, None, value)
+        return replace(constraints, robust=tuple(items))
+    if stem.startswith("frequency_mode_"):
+        mode = int(stem[len("frequency_mode_"):])
+        freqs = tuple((m, value if side == "min" and m == mode else lo, value if side == "max" and m == mode else hi)
+                      for m, lo, hi in constraints.frequencies)
+        return replace(constraints, frequencies=freqs)
+    quantity = stem[len("spec_"):]
+    spec = tuple((q, value if side == "min" and q == quantity else lo, value if side == "max" and q == quantity else hi)
+                 for q, lo, hi in constraints.spec)
+    return replace(constraints, spec=spec)
+
+
 def objective_points(cfg) -> np.ndarray:
-    """Impact points [m] at which the objective's peak-to-peak is measured."""
+    """Impact points [m] at which the objective's peak-to-peak is measured (not for ``robust``:
+    its quadrature nodes are :func:`racketopt.optimize.robust.robust_nodes`)."""
     o = cfg.design.objective
+    if o.name == "robust":
+        raise ValueError("a robust objective's points are its quadrature nodes (racketopt.optimize.robust)")
     if o.name == "wide_sweet_spot":
         return np.linspace(o.zone[0], o.zone[1], o.points)
     return np.array([o.p])
 
 
 def reference_point(cfg) -> float:
-    """Impact point [m] at which frequency constraints are taken (p*, or the zone centre)."""
+    """Impact point [m] at which frequency constraints are taken (p*, the zone centre, or for
+    ``robust`` the centre of the hits: the mean or middle of ``p_m``, or the face centre)."""
     o = cfg.design.objective
+    if o.name == "robust":
+        if o.robust.p_m is not None:
+            kind, a, b = o.robust.p_m
+            return float(a if kind == "normal" else 0.5 * (a + b))
+        return cfg.racket.face_centre_p()
     return float(o.p if o.p is not None else 0.5 * (o.zone[0] + o.zone[1]))

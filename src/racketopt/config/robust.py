@@ -37,6 +37,8 @@ KEYS = ("name", "quantity", "statistic", "level", "points", "speed_points", "hit
 #: Most quadrature nodes along the frame and over the ball speed.
 MAX_POINTS = 41
 MAX_SPEED_POINTS = 9
+#: Most robust constraints of one design problem.
+MAX_CONSTRAINTS = 4
 
 
 @dataclass(frozen=True)
@@ -73,9 +75,8 @@ class Robust:
         return QUANTITIES[self.quantity]
 
 
-def _hits(tree: Tree, value: Any) -> HitDistribution:
+def _hits(tree: Tree, value: Any, prefix: str = "design.objective.") -> HitDistribution:
     """The ``hits`` sub-section, parsed by the hits file's own rules; errors keep the config's keys and lines."""
-    prefix = "design.objective."
     lines = {k[len(prefix):]: v for k, v in tree.lines.items() if k.startswith(prefix + "hits")}
     try:
         return parse_hits(Tree({"hits": value}, lines, tree.source), "hits")
@@ -83,8 +84,7 @@ def _hits(tree: Tree, value: Any) -> HitDistribution:
         raise ConfigError(exc.source, exc.line, prefix + exc.key, exc.message) from None
 
 
-def _p_m(tree: Tree, value: Any, params: Params) -> tuple:
-    key = "design.objective.p_m"
+def _p_m(tree: Tree, value: Any, params: Params, key: str = "design.objective.p_m") -> tuple:
     s = section(tree, {"p_m": value}, key, ("mean", "sd", "uniform"))
     lo, hi = params.rod_range
     if "uniform" in s:
@@ -105,30 +105,67 @@ def _p_m(tree: Tree, value: Any, params: Params) -> tuple:
     return ("normal", float(mean), float(sd))
 
 
-def parse_robust(tree: Tree, o: dict, params: Params, has_racket: bool, contact: str) -> Robust:
-    """``design.objective`` with ``name: robust``."""
+def parse_robust(tree: Tree, o: dict, params: Params, has_racket: bool, contact: str,
+                 key: str = "design.objective", keys: tuple = KEYS) -> Robust:
+    """``design.objective`` with ``name: robust`` (or, with ``key``, one robust constraint)."""
     for k in o:
-        if k not in KEYS:
-            raise tree.error(f"design.objective.{k}", f"is not used by robust (it takes: {', '.join(KEYS)})")
+        if k not in keys:
+            raise tree.error(f"{key}.{k}", f"is not used by robust (it takes: {', '.join(keys)})")
     if "quantity" not in o:
-        raise tree.error("design.objective", f"robust needs quantity ({', '.join(QUANTITIES)})")
-    quantity = choice(tree, "design.objective.quantity", o["quantity"], tuple(QUANTITIES))
+        raise tree.error(key, f"robust needs quantity ({', '.join(QUANTITIES)})")
+    quantity = choice(tree, f"{key}.quantity", o["quantity"], tuple(QUANTITIES))
     if quantity in ("rebound_speed", "e_apparent") and contact != "unilateral":
-        raise tree.error("design.objective.quantity", f"{quantity} needs unilateral contact (model.contact: "
+        raise tree.error(f"{key}.quantity", f"{quantity} needs unilateral contact (model.contact: "
                          "unilateral): with linear contact the ball never leaves the strings")
-    statistic = choice(tree, "design.objective.statistic", o.get("statistic", "mean"), STATISTICS)
+    statistic = choice(tree, f"{key}.statistic", o.get("statistic", "mean"), STATISTICS)
     if "level" in o and statistic != "cvar":
-        raise tree.error("design.objective.level", "goes with statistic: cvar")
-    level = number(tree, "design.objective.level", o.get("level", 0.9), minimum=0.5, maximum=0.99)
-    points = number(tree, "design.objective.points", o.get("points", 7), integer=True, minimum=2, maximum=MAX_POINTS)
-    speed_points = number(tree, "design.objective.speed_points", o.get("speed_points", 3), integer=True, minimum=1,
+        raise tree.error(f"{key}.level", "goes with statistic: cvar")
+    level = number(tree, f"{key}.level", o.get("level", 0.9), minimum=0.5, maximum=0.99)
+    points = number(tree, f"{key}.points", o.get("points", 7), integer=True, minimum=2, maximum=MAX_POINTS)
+    speed_points = number(tree, f"{key}.speed_points", o.get("speed_points", 3), integer=True, minimum=1,
                           maximum=MAX_SPEED_POINTS)
     if ("hits" in o) == ("p_m" in o):
-        raise tree.error("design.objective", "robust needs the hits: hits (cm from the tip, with a racket section) "
+        raise tree.error(key, "robust needs the hits: hits (cm from the tip, with a racket section) "
                          "or p_m (along the rod in m), one of them")
     if "hits" in o:
         if not has_racket:
-            raise tree.error("design.objective.hits", "positions in cm from the tip need a racket section; "
+            raise tree.error(f"{key}.hits", "positions in cm from the tip need a racket section; "
                              "without one give p_m (along the rod in m)")
-        return Robust(quantity, statistic, level, points, speed_points, hits=_hits(tree, o["hits"]))
-    return Robust(quantity, statistic, level, points, speed_points, p_m=_p_m(tree, o["p_m"], params))
+        return Robust(quantity, statistic, level, points, speed_points, hits=_hits(tree, o["hits"], key + "."))
+    return Robust(quantity, statistic, level, points, speed_points, p_m=_p_m(tree, o["p_m"], params, f"{key}.p_m"))
+
+
+#: Keys of one robust constraint: a robust objective's, and its bound.
+CONSTRAINT_KEYS = tuple(k for k in KEYS if k != "name") + ("max", "min")
+
+
+def parse_robust_constraints(tree: Tree, value: Any, params: Params, has_racket: bool,
+                             contact: str) -> tuple[tuple[Robust, float | None, float | None], ...]:
+    """``design.constraints.robust``: a list of robust quantities with a bound each.
+
+    Vibration and shock take ``max`` (the statistic of the large side), rebound speed and e_A
+    take ``min`` (of the small side): ``{quantity: vibration, statistic: cvar, level: 0.9,
+    max: 9000, hits: ...}`` keeps the mean of the worst 10 % of the hits below 9000 rad/s^2.
+    """
+    key = "design.constraints.robust"
+    if not isinstance(value, list) or not value:
+        raise tree.error(key, "give a list of {quantity, statistic, max or min, hits or p_m}")
+    if len(value) > MAX_CONSTRAINTS:
+        raise tree.error(key, f"{len(value)} robust constraints: more than the limit {MAX_CONSTRAINTS}")
+    out = []
+    for i, item in enumerate(value):
+        item_key = f"{key}[{i}]"
+        if not isinstance(item, dict):
+            raise tree.error(item_key, "give {quantity, statistic, max or min, hits or p_m}")
+        body = {k: v for k, v in item.items() if k not in ("max", "min")}
+        r = parse_robust(tree, body, params, has_racket, contact, item_key, CONSTRAINT_KEYS)
+        side = "min" if r.maximise else "max"
+        wrong = "max" if r.maximise else "min"
+        if wrong in item:
+            raise tree.error(f"{item_key}.{wrong}", f"a robust {r.quantity} takes {side} (its "
+                             f"{'small' if r.maximise else 'large'} side is the worse one)")
+        if side not in item:
+            raise tree.error(item_key, f"needs {side}")
+        bound = number(tree, f"{item_key}.{side}", item[side], positive=True)
+        out.append((r, bound, None) if side == "min" else (r, None, bound))
+    return tuple(out)

@@ -17,6 +17,8 @@ from .design import (KEEP, MEASURES, OBJECTIVES, Constraints, Design, Objective,
                      bound_names)
 from .params import PARAM_NAMES, Params
 from .racket import Racket
+from .pareto_section import ParetoSettings, parse_pareto
+from .robust import parse_robust, parse_robust_constraints
 from .racket_section import parse_racket
 from .customise_section import (parse_customisation_variables, parse_lead_total, parse_recipe,
                                 parse_spec_constraints)
@@ -51,6 +53,8 @@ class Config:
         The config as plain data (for provenance and for edits).
     racket : Racket or None
         The real frame the model sits on (``racket`` section), or None: outputs in p only.
+    pareto : ParetoSettings or None
+        The bound swept by ``racketopt pareto`` (``pareto`` section).
     """
 
     name: str
@@ -65,6 +69,7 @@ class Config:
     contact_smoothing: float
     raw: dict = field(repr=False, compare=False)
     racket: Racket | None = None
+    pareto: ParetoSettings | None = None
 
     def with_changes(self, changes: dict[str, Any]) -> "Config":
         """A new, re-validated config with dotted keys changed.
@@ -89,7 +94,7 @@ class Config:
 # ----------------------------------------------------------------------------- parsing
 
 def _check_top(tree: Tree):
-    allowed = ("name", "description", "model", "racket", "simulation", "sweep", "design", "report")
+    allowed = ("name", "description", "model", "racket", "simulation", "sweep", "design", "report", "pareto")
     for k in tree.data:
         if k not in allowed:
             raise tree.error(k, f"unknown section (allowed: {', '.join(allowed)})")
@@ -230,12 +235,14 @@ def _parse_design(tree: Tree, spec: ModelSpec, params: Params, racket: Racket | 
             raise tree.error(key, f"bounds: {str(exc).partition(': ')[2]}") from None
         variables.append(Variable(name, lower, upper, start))
     variables += parse_customisation_variables(tree, vars_raw, racket, params)
-    objective = _parse_objective(tree, d, params, spec)
-    _check_points_stay_on_rod(tree, objective, variables, params)
+    objective = _parse_objective(tree, d, params, spec, racket)
+    if objective.name != "robust":  # a robust objective's nodes are checked where they are made
+        _check_points_stay_on_rod(tree, objective, variables, params)
     constraints = _parse_constraints(tree, d, spec, params, {v.name for v in variables}, racket)
     solver = _parse_solver(tree, d)
     recipe = parse_recipe(tree, d)
-    n_points = objective.points if objective.name == "wide_sweet_spot" else 1
+    n_points = objective.points if objective.name == "wide_sweet_spot" else \
+        objective.robust.points if objective.name == "robust" else 1
     if n_points * solver.samples > limits.MAX_NLP_VALUES:
         raise tree.error("design.solver.samples", f"{n_points} objective points x {solver.samples} samples = "
                          f"{n_points * solver.samples:,} epigraph constraints: more than the limit "
@@ -263,8 +270,11 @@ def _check_points_stay_on_rod(tree: Tree, objective: Objective, variables: list,
                              "of the shortest l1/l2 the design variables allow")
 
 
-def _parse_objective(tree: Tree, d: dict, params: Params, spec: ModelSpec) -> Objective:
+def _parse_objective(tree: Tree, d: dict, params: Params, spec: ModelSpec, racket: Racket | None) -> Objective:
     keys = ("name", "p", "zone", "points", "measure", "weights", "keep", "neighbour", "kind")
+    o = d.get("objective")
+    if isinstance(o, dict) and o.get("name") == "robust":
+        return Objective("robust", points=0, robust=parse_robust(tree, o, params, racket is not None, spec.contact))
     o = section(tree, d, "design.objective", keys, required=True)
     name = choice(tree, "design.objective.name", o.get("name"), OBJECTIVES)
     needs = {"min_peak": ("p",), "wide_sweet_spot": ("zone",), "place_sweet_spot": ("p",)}[name]
@@ -306,7 +316,7 @@ def _parse_objective(tree: Tree, d: dict, params: Params, spec: ModelSpec) -> Ob
 def _parse_constraints(tree: Tree, d: dict, spec: ModelSpec, params: Params, variables: set,
                        racket: Racket | None) -> Constraints:
     keys = ("total_mass", "frequencies", "rebound_speed", "e_apparent", "hand_force", "sweet_spot_window", "spec",
-            "lead_total_g")
+            "lead_total_g", "robust")
     c = section(tree, d, "design.constraints", keys)
     total_mass = None
     if "total_mass" in c:
@@ -355,14 +365,17 @@ def _parse_constraints(tree: Tree, d: dict, spec: ModelSpec, params: Params, var
         if not isinstance(v, dict) or set(v) != {"max"}:
             raise tree.error("design.constraints.hand_force", "give {max: NEWTONS}")
         hand = number(tree, "design.constraints.hand_force.max", v["max"], positive=True)
-    windows = parse_spot_windows(tree, c["sweet_spot_window"], spec, params) if "sweet_spot_window" in c else ()
+    windows = parse_spot_windows(tree, c["sweet_spot_window"], spec, params, racket.geometry if racket else None) \
+        if "sweet_spot_window" in c else ()
     spec_bounds = parse_spec_constraints(tree, c, racket)
     lead_total = parse_lead_total(tree, c, variables)
-    return Constraints(total_mass, tuple(freqs), rebound, e_app, hand, windows, spec_bounds, lead_total)
+    robust = parse_robust_constraints(tree, c["robust"], params, racket is not None, spec.contact) \
+        if "robust" in c else ()
+    return Constraints(total_mass, tuple(freqs), rebound, e_app, hand, windows, spec_bounds, lead_total, robust)
 
 
 def _parse_solver(tree: Tree, d: dict) -> SolverSettings:
-    keys = ("starts", "seed", "tol", "max_iter", "samples", "hessian", "verify_refine")
+    keys = ("starts", "seed", "tol", "max_iter", "samples", "hessian", "verify_refine", "workers")
     s = section(tree, d, "design.solver", keys)
     base = SolverSettings()
     return SolverSettings(
@@ -377,6 +390,8 @@ def _parse_solver(tree: Tree, d: dict) -> SolverSettings:
         hessian=choice(tree, "design.solver.hessian", s.get("hessian", base.hessian), ("limited-memory", "exact")),
         verify_refine=number(tree, "design.solver.verify_refine", s.get("verify_refine", base.verify_refine),
                               integer=True, minimum=1, maximum=8),
+        workers=number(tree, "design.solver.workers", s.get("workers", base.workers), integer=True, minimum=0,
+                       maximum=limits.MAX_THREADS),
     )
 
 
@@ -419,9 +434,11 @@ def _parse(tree: Tree, name: str | None) -> Config:
     sweep = _parse_sweep(tree, params, settings)
     design = _parse_design(tree, spec, params, racket)
     report = _parse_report(tree, params, design)
+    pareto = parse_pareto(tree, design)
     cfg_name = safe_name(tree, tree.data.get("name", name))
     raw = copy.deepcopy(tree.data)
-    return Config(cfg_name, tree.source, spec, params, settings, p, sweep, design, report, smoothing, raw, racket)
+    return Config(cfg_name, tree.source, spec, params, settings, p, sweep, design, report, smoothing, raw, racket,
+                  pareto)
 
 
 def loads(text: str, source: str = "<string>", name: str | None = None) -> Config:

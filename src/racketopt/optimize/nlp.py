@@ -38,8 +38,9 @@ from ..model.equations import N_STATES, OUTPUT_NAMES, STATE_NAMES
 from ..model.frequencies import natural_frequencies_expr
 from ..simulation.integrators import impacts_function
 from ..simulation.numeric import evaluate
-from .robust import measured_points, nlp_objective, nlp_values, robust_nodes, robust_unit_scale
-from .spots import LSE_SHARPNESS, Measures, baseline_scales, check_release, smooth_ptp, spot_constraints, spot_plan
+from .robust import measured_points, nlp_constraint, nlp_objective, nlp_values, robust_nodes, robust_unit_scale
+from .spots import (LSE_SHARPNESS, Measures, baseline_scales, check_release, smooth_max, smooth_ptp, spot_constraints,
+                    spot_plan)
 
 
 @dataclass
@@ -160,12 +161,15 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None) -> Des
     points = measured_points(cfg)
     plan = spot_plan(cfg, points)
     compare = plan.points[:plan.n_place]
-    all_points = np.r_[points, plan.points]
+    robust_cons = [(r, lo, hi, robust_nodes(cfg, robust=r)) for r, lo, hi in d.constraints.robust]
+    first_robust_row = points.size + plan.points.size
+    all_points = np.r_[points, plan.points, *[n.p for *_b, n in robust_cons]]
     spot_kinds = plan.kinds() - {"vibration"}
     robust = o.robust if o.name == "robust" else None
     need_states = d.constraints.rebound_speed_min is not None or d.constraints.e_apparent_min is not None \
         or d.constraints.hand_force_max is not None or bool(spot_kinds) \
-        or (robust is not None and robust.quantity != "vibration")
+        or (robust is not None and robust.quantity != "vibration") \
+        or any(r.quantity != "vibration" for r, *_rest in robust_cons)
     f_imp = impacts_function(spec, float(t[-1]), nT - 1, settings, all_points.size, need_states)
     res = f_imp.call([theta, ca.DM(all_points).T])
     alpha = res[0] / scale  # (n_all x nT), scaled
@@ -184,6 +188,7 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None) -> Des
     u = ca.MX.sym("u", n_obj)
     low = ca.MX.sym("l", n_obj)
     slacks = [u, low]
+    extra_init = []  # start values of the slacks after u and l, in order
     g, lbg, ubg, rows = [], [], [], []
 
     def add(name, expr, lb, ub, bound_lo=None, bound_hi=None):
@@ -201,6 +206,7 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None) -> Des
     if o.name == "wide_sweet_spot" and o.measure == "worst":
         s = ca.MX.sym("s")
         slacks.append(s)
+        extra_init.append(ca.mmax(ca.vertcat(*[ca.mmax(A_obj[j, :]) - ca.mmin(A_obj[j, :]) for j in range(n_obj)])))
         add("worst", spread - s, -ca.inf, 0.0)
         f = s
     elif o.name == "wide_sweet_spot":
@@ -211,6 +217,7 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None) -> Des
         if robust.statistic == "cvar":
             t_cvar = ca.MX.sym("t")
             slacks.append(t_cvar)
+            extra_init.append(ca.MX(0.0))
         values = nlp_values(robust, spread, res[1] if need_states else None, res[2] if need_states else None,
                             n_obj, robust_scales, cfg.params.v0)
         f = nlp_objective(robust, values, robust_nodes(cfg), cfg.params.v0, t_cvar)
@@ -227,6 +234,40 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None) -> Des
                                          spot_scales))
 
     c = d.constraints
+    Y_all, O_all = (res[1], res[2]) if need_states else (None, None)
+    for i, (r, lo, hi, nodes) in enumerate(robust_cons):
+        node_rows = range(first_robust_row + sum(n.p.size for *_b, n in robust_cons[:i]),
+                     first_robust_row + sum(n.p.size for *_b, n in robust_cons[:i + 1]))
+        name = f"robust_{i + 1}_{r.quantity}_{'min' if lo is not None else 'max'}"
+        if r.quantity == "vibration":  # epigraph of the rows, in physical units
+            ur, lr = ca.MX.sym(f"u_robust_{i + 1}", len(node_rows)), ca.MX.sym(f"l_robust_{i + 1}", len(node_rows))
+            slacks += [ur, lr]
+            block = alpha[node_rows.start:node_rows.stop, :]
+            extra_init += [ca.vertcat(*[ca.mmax(block[j, :]) for j in range(len(node_rows))]),
+                           ca.vertcat(*[ca.mmin(block[j, :]) for j in range(len(node_rows))])]
+            add(f"{name}_epigraph_upper", block - ca.repmat(ur, 1, nT), -ca.inf, 0.0)
+            add(f"{name}_epigraph_lower", ca.repmat(lr, 1, nT) - block, -ca.inf, 0.0)
+            worse = (ur - lr) * scale
+        elif r.quantity == "shock":
+            cap = hi
+            worse = cap * ca.vertcat(*[smooth_max(ca.horzcat(h, -h), LSE_SHARPNESS) for h in
+                                       (O_all[len(OUTPUT_NAMES) * j + OUTPUT_NAMES.index("hand_force"), :] / cap
+                                        for j in node_rows)])
+        else:  # minus the rebound speed (or e_A): larger is worse
+            v1 = ca.vertcat(*[Y_all[N_STATES * j + STATE_NAMES.index("v1"), -1] for j in node_rows])
+            worse = v1 if r.quantity == "rebound_speed" else v1 / theta[PARAM_NAMES.index("v0")]
+        t_r = None
+        if r.statistic == "cvar":
+            t_r = ca.MX.sym(f"t_robust_{i + 1}")
+            slacks.append(t_r)
+            extra_init.append(ca.MX(0.0))
+        bound = lo if lo is not None else hi
+        stat = nlp_constraint(r, worse, nodes, cfg.params.v0, abs(bound), t_r)  # of the worse side, / |bound|
+        k = knob(name, bound)
+        if lo is not None:  # minus the statistic of minus the quantity is at least lo
+            add(name, (-stat * abs(bound) - k) / abs(bound), 0.0, ca.inf, lo, None)
+        else:
+            add(name, (k - stat * abs(bound)) / abs(bound), 0.0, ca.inf, None, hi)
     if c.total_mass is not None:
         mass = knob("total_mass", c.total_mass)
         add("total_mass", theta[PARAM_NAMES.index("m2")] + theta[PARAM_NAMES.index("m3")] - mass,
@@ -277,7 +318,8 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None) -> Des
     opts.update(options or {})
     solver = ca.nlpsol("design", "ipopt", {"x": x, "p": P, "f": f, "g": ca.vertcat(*g)}, opts)
     init = ca.Function("init", [z, P], [ca.vertcat(*[ca.mmax(A_obj[j, :]) for j in range(n_obj)]),
-                                        ca.vertcat(*[ca.mmin(A_obj[j, :]) for j in range(n_obj)])])
+                                        ca.vertcat(*[ca.mmin(A_obj[j, :]) for j in range(n_obj)]),
+                                        ca.vertcat(ca.MX(0, 1), *extra_init)])
     lbx = np.r_[np.zeros(nv), -np.inf * np.ones(n_slack)]
     ubx = np.r_[np.ones(nv), np.inf * np.ones(n_slack)]
     in_rad = not (o.name == "place_sweet_spot" and o.keep == "baseline")

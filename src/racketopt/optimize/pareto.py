@@ -34,7 +34,7 @@ from ..config.params import Params
 from ..config.schema import Config
 from ..errors import IntegrationError, SolveError
 from .nlp import baseline_scale, build_problem
-from .solver import fresh_problem, run_start, starting_points
+from .solver import fresh_problem, run_start, start_slacks, starting_points
 from .verification import verify
 from .workers import run_calls, worker_count, worker_pool
 
@@ -78,6 +78,8 @@ class FrontPoint:
     knee: bool = False
     message: str = ""
     slope_fd: float | None = None
+    #: The NLP solution (for a warm start from this point); not written to files.
+    run: object = field(default=None, repr=False, compare=False)
 
 
 @dataclass
@@ -149,11 +151,7 @@ def _cold_run(cold, z0, p_values, index) -> _Run | None:
 def _solution_of(problem, outcome, p_values) -> np.ndarray:
     """The full NLP vector (design and slacks) of an outcome: slacks re-initialised at its design."""
     z = _z_of(problem, outcome.design)
-    u, low = (np.asarray(a).ravel() for a in problem.init_slacks(z, p_values))
-    x = [*z, *u, *low]
-    if problem.n_slack > 2 * u.size:
-        x.append(float(np.max(u - low)))
-    return np.array(x, dtype=float)
+    return np.r_[z, start_slacks(problem, z, p_values)]
 
 
 def _z_of(problem, values: dict) -> np.ndarray:
@@ -216,7 +214,6 @@ def _chain(cfg: Config, scale: float, level: float, values: list[float], first: 
     gives the same points in whichever process it runs and whatever ran before it.
     """
     bound = cfg.pareto.bound
-    record_name, _better = bound_quantity(bound)
     problem = fresh_problem(cfg, scale)
     warm = build_problem(cfg, scale, WARM_START)
     k = problem.p_names.index(bound)
@@ -231,30 +228,72 @@ def _chain(cfg: Config, scale: float, level: float, values: list[float], first: 
             tries = list(starts) if previous is None else [_z_of(problem, previous.design), *starts]
             runs = [r for r in (_cold_run(problem, z0, p_values, first + i) for z0 in tries) if r is not None]
             run = min(runs, key=lambda r: r.objective) if runs else None
-        if run is None:
-            points.append(FrontPoint(value, "failed", {}, cfg.params, None, None, None, 0,
-                                     message="IPOPT did not succeed from the neighbour or from any start"))
-            continue
-        bounded = dataclasses.replace(cfg, design=dataclasses.replace(
-            cfg.design, constraints=with_bound(cfg.design.constraints, bound, value)))
-        params = params_of_design(cfg, run.design)
-        slope = float(-problem.objective_unit_scale * run.lam_p[k])
-        previous = run
-        try:
-            ver = verify(bounded, params, level, run.design)
-        except IntegrationError as exc:
-            points.append(FrontPoint(value, "unverified", dict(run.design), params, None, None, slope,
-                                     run.iterations, message=f"the verification could not run: {exc}"))
-            continue
-        rec = _record(ver, record_name)
-        status = "optimal" if ver.feasible else "unverified"
-        bad = [r["name"] for r in ver.constraints if not r["holds"]]
-        message = "" if ver.feasible else "the verified design violates " + ", ".join(bad)
-        if ver.feasible and rec is not None and not rec["active"]:
-            message = "the bound is not active here: the point is the optimum without it"
-        points.append(FrontPoint(value, status, dict(run.design), params, ver.objective,
-                                 None if rec is None else float(rec["value"]), slope, run.iterations,
-                                 message=message))
+        points.append(_point(cfg, problem, k, level, value, run))
+        previous = run if run is not None else previous
+    return points
+
+
+def _point(cfg: Config, problem, k: int, level: float, value: float, run) -> FrontPoint:
+    """The verified front point of one NLP solution (``run``; None: IPOPT did not succeed)."""
+    bound = cfg.pareto.bound
+    record_name, _better = bound_quantity(bound)
+    if run is None:
+        return FrontPoint(value, "failed", {}, cfg.params, None, None, None, 0,
+                          message="IPOPT did not succeed from the neighbour or from any start")
+    bounded = dataclasses.replace(cfg, design=dataclasses.replace(
+        cfg.design, constraints=with_bound(cfg.design.constraints, bound, value)))
+    params = params_of_design(cfg, run.design)
+    slope = float(-problem.objective_unit_scale * run.lam_p[k])
+    try:
+        ver = verify(bounded, params, level, run.design)
+    except IntegrationError as exc:
+        return FrontPoint(value, "unverified", dict(run.design), params, None, None, slope, run.iterations,
+                          message=f"the verification could not run: {exc}", run=run)
+    rec = _record(ver, record_name)
+    status = "optimal" if ver.feasible else "unverified"
+    bad = [r["name"] for r in ver.constraints if not r["holds"]]
+    message = "" if ver.feasible else "the verified design violates " + ", ".join(bad)
+    if ver.feasible and rec is not None and not rec["active"]:
+        message = "the bound is not active here: the point is the optimum without it"
+    return FrontPoint(value, status, dict(run.design), params, ver.objective,
+                      None if rec is None else float(rec["value"]), slope, run.iterations, message=message, run=run)
+
+
+def extend_chains(cfg: Config, scale: float, level: float, points: list[FrontPoint], half: int,
+                  log=print) -> list[FrontPoint]:
+    """Carry each chain across the middle while it does better than the other chain there.
+
+    From the last point of the first chain, warm starts continue up the sweep and replace the
+    second chain's points as long as they reach a lower NLP objective; then likewise from the
+    second chain's last point down. A chain stuck on one branch of a non-convex front is so
+    replaced by the other where the other is better. Runs in this process after the chains.
+    """
+    n = len(points)
+    if n < 2 or not 0 < half < n:
+        return points
+    fresh_problem(cfg, scale)  # the same fresh caches in every process and run
+    warm = build_problem(cfg, scale, WARM_START)
+    k = warm.p_names.index(cfg.pareto.bound)
+    improved = 0
+    for order in (range(half, n), range(half - 1, -1, -1)):
+        step = 1 if order.step > 0 else -1
+        for i in order:
+            source = points[i - step].run
+            if source is None:
+                break
+            p_values = warm.p_values.copy()
+            p_values[k] = points[i].bound
+            run = _warm_run(warm, source, p_values)
+            current = points[i].run
+            if run is None or (current is not None and run.objective >= current.objective * (1 - 1e-9)):
+                break
+            candidate = _point(cfg, warm, k, level, points[i].bound, run)
+            if candidate.status != "optimal":
+                break
+            points[i] = candidate
+            improved += 1
+    if improved:
+        log(f"  {improved} point(s) improved by carrying a chain across the middle")
     return points
 
 
@@ -306,6 +345,7 @@ def pareto_front(cfg: Config, log=print) -> Front:
             raise SolveError(f"a worker process of the front died ({exc}); design.solver.workers: 1 runs the "
                              "chains in this process") from None
     points = results[0] + (results[1][::-1] if len(results) > 1 else [])
+    points = extend_chains(cfg, scale, level, points, len(results[0]), log)
     for i, p in enumerate(points):
         if p.status == "failed":
             log(f"  point {i + 1}/{len(points)}: {bound} = {p.bound:g}: failed")

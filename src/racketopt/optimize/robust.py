@@ -76,15 +76,16 @@ class RobustNodes:
 VERIFY_POINTS = 81
 
 
-def robust_nodes(cfg, verification: bool = False) -> RobustNodes:
+def robust_nodes(cfg, verification: bool = False, robust=None) -> RobustNodes:
     """The nodes and weights of ``cfg``'s robust objective (positions on its rod, speeds).
 
     ``verification``: instead of the NLP's Gauss-Legendre nodes, :data:`VERIFY_POINTS` composite
     Simpson nodes over the same range (and the same speeds). An optimiser can exploit the error
     of its own few nodes (put the curve's dip between them); the verified objective is taken on
-    this finer, independent rule.
+    this finer, independent rule. ``robust``: another robust quantity of the problem (a robust
+    constraint) instead of the objective.
     """
-    r = cfg.design.objective.robust
+    r = robust if robust is not None else cfg.design.objective.robust
     method, n = ("simpson", VERIFY_POINTS) if verification else ("gauss", r.points)
     lo, hi = cfg.params.rod_range
     if r.hits is not None:
@@ -192,3 +193,12 @@ def robust_unit_scale(robust, scales: dict, v0: float, alpha_scale: float) -> fl
     """NLP objective x this = the objective in the quantity's unit (negative for maximised quantities)."""
     return {"vibration": alpha_scale, "shock": scales.get("shock", 1.0), "rebound_speed": -scales.get("power", v0),
             "e_apparent": -1.0}[robust.quantity]
+
+
+def nlp_constraint(robust, worse, nodes: RobustNodes, v0: float, bound_scale: float, t=None):
+    """The statistic of a robust constraint in the NLP, divided by ``bound_scale``.
+
+    ``worse``: the quantity at the position nodes at the config's v0, in its unit, oriented so
+    that larger is worse (minus the rebound speed, minus e_A); speed nodes by homogeneity.
+    """
+    return nlp_objective(robust, worse / bound_scale, nodes, v0, t)

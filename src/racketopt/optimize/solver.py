@@ -8,19 +8,23 @@ constraint re-checked: only then is the result ``optimal``.
 from __future__ import annotations
 
 import time
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..config.customise import params_of_design, variable_baseline
-from ..config.design import objective_points
+from ..config.design import objective_unit
 from ..config.params import Params
 from ..config.schema import Config
 from ..errors import IntegrationError, SolveError
+from ..simulation import integrators
 from ..simulation.numeric import evaluate
 from .multistart import random_starts
 from .nlp import DesignNLP, baseline_scale, build_problem
+from .robust import measured_points
 from .verification import Verified, verify
+from .workers import run_calls, worker_count, worker_pool
 
 
 @dataclass
@@ -87,14 +91,13 @@ class SolveResult:
             "objective": {
                 "name": d.objective.name,
                 "measure": d.objective.measure if d.objective.name == "wide_sweet_spot" else None,
-                "points": objective_points(self.cfg),
+                "points": measured_points(self.cfg),
                 "baseline": _get(bv, "objective"),
                 "optimum": _get(ov, "objective"),
                 "peak_to_peak_baseline": _get(bv, "peak_to_peak"),
                 "peak_to_peak_optimum": _get(ov, "peak_to_peak"),
                 "nlp_value": self.nlp_objective,
-                "units": "rad/s^2" if d.objective.name != "place_sweet_spot" or d.objective.keep == "quiet"
-                else "sum of squared relative changes",
+                "units": objective_unit(d.objective),
             },
             "design": self.optimum.as_dict(),
             "baseline_design": self.baseline.as_dict(),
@@ -142,6 +145,11 @@ def starting_points(cfg: Config) -> np.ndarray:
     return random_starts(first, d.solver.starts, d.solver.seed)
 
 
+def start_slacks(problem: DesignNLP, z0, p_values) -> np.ndarray:
+    """Start values of every slack at a design ``z0``: the epigraph's max and min of alpha, then the rest."""
+    return np.concatenate([np.asarray(a, dtype=float).ravel() for a in evaluate(problem.init_slacks, z0, p_values)])
+
+
 def run_start(problem: DesignNLP, z0, p_values=None, index: int = 0):
     """One IPOPT run of a built problem from scaled start ``z0``.
 
@@ -163,10 +171,7 @@ def run_start(problem: DesignNLP, z0, p_values=None, index: int = 0):
     """
     p_values = problem.p_values if p_values is None else np.asarray(p_values, dtype=float)
     z0 = np.asarray(z0, dtype=float)
-    u0, l0 = (np.asarray(a).ravel() for a in evaluate(problem.init_slacks, z0, p_values))
-    x0 = [*z0, *u0, *l0]
-    if problem.n_slack > 2 * u0.size:
-        x0.append(float(np.max(u0 - l0)))
+    x0 = [*z0, *start_slacks(problem, z0, p_values)]
     lam = None
     try:
         sol = problem.nlp_solver(x0=x0, p=p_values, lbx=problem.lbx, ubx=problem.ubx, lbg=problem.lbg,
@@ -182,6 +187,60 @@ def run_start(problem: DesignNLP, z0, p_values=None, index: int = 0):
     z = np.clip(x[: len(problem.names)], 0, 1)
     design = {n: float(v) for n, v in zip(problem.names, problem.lower + (problem.upper - problem.lower) * z)}
     return StartOutcome(index, list(map(float, z0)), success, status, fval, iters, design), lam
+
+
+def fresh_problem(cfg: Config, scale) -> DesignNLP:
+    """:func:`~racketopt.optimize.nlp.build_problem` on freshly built CVODES functions.
+
+    CasADi's reverse-mode derivatives through an integrator (IPOPT's parameter multipliers, an
+    exact Hessian) keep state from one call to the next in the integrator's memory, so a start
+    run after another on the same (cached) functions can differ from the same start run alone
+    in the last digits. Each start gets its own functions: its outcome depends on its start
+    point only, whichever process runs it and whatever ran before.
+    """
+    integrators.impacts_function.cache_clear()
+    integrators._stacked_function.cache_clear()  # impacts_function's building block, cached on its own
+    return build_problem(cfg, scale)
+
+
+def _log_start(log, outcome: StartOutcome, n_starts: int) -> None:
+    log(f"  start {outcome.index + 1}/{n_starts}: {outcome.return_status}, objective {outcome.objective:.6g}, "
+        f"{outcome.iterations} iterations")
+
+
+def _run_starts(cfg: Config, scale, starts, log):
+    """A built problem, every start's (outcome, multipliers) in start order, and the baseline's verification.
+
+    With ``design.solver.workers`` resolving to one process, the starts run one after the other
+    in this process, each on a fresh problem (:func:`fresh_problem`), then the baseline is
+    verified. With ``n`` processes, ``n - 1`` worker processes and this one share the starts
+    and the baseline's verification (:func:`racketopt.optimize.workers.run_calls`); the outcomes
+    are the same, since each start runs on the same fresh problem wherever it runs, and IPOPT and
+    CVODES are deterministic.
+    """
+    n = len(starts)
+    workers = worker_count(cfg.design.solver.workers, n)
+    if workers == 1:
+        runs = []
+        for i, z0 in enumerate(starts):
+            problem = fresh_problem(cfg, scale)
+            runs.append(run_start(problem, z0, index=i))
+            _log_start(log, runs[-1][0], n)
+        return problem, runs, _verify_or_none(cfg, cfg.params)
+    log(f"  {n} starts on {workers} processes")
+    calls = [(_start_here, (cfg, scale, i, z0)) for i, z0 in enumerate(starts)] + [(_verify_or_none, (cfg, cfg.params))]
+    try:
+        with worker_pool(workers - 1) as pool:
+            results = run_calls(pool, workers - 1, calls, lambda i, r: _log_start(log, r[0], n) if i < n else None)
+    except BrokenProcessPool as exc:
+        raise SolveError(f"a worker process of the multi-start died ({exc}); design.solver.workers: 1 runs the "
+                         "starts in this process") from None
+    return build_problem(cfg, scale), results[:n], results[n]
+
+
+def _start_here(cfg: Config, scale, index: int, z0):
+    """One start in whichever process runs it (this one or a worker), on a fresh problem."""
+    return run_start(fresh_problem(cfg, scale), z0, index=index)
 
 
 def solve(cfg: Config, log=print) -> SolveResult:
@@ -208,18 +267,14 @@ def solve(cfg: Config, log=print) -> SolveResult:
     except (IntegrationError, SolveError) as exc:
         return SolveResult("failed", f"the baseline design cannot be simulated: {exc}", cfg, cfg.params,
                            cfg.params, None, None, [], time.perf_counter() - t0, 0, float("nan"))
-    problem = build_problem(cfg, scale)
     starts = starting_points(cfg)
+    problem, runs, (baseline_verified, baseline_failure) = _run_starts(cfg, scale, starts, log)
     outcomes: list[StartOutcome] = []
     best = None
-    for i, z0 in enumerate(starts):
-        outcome, lam = run_start(problem, z0, index=i)
+    for outcome, lam in runs:  # in start order: the first of equal objectives wins, as one after the other
         outcomes.append(outcome)
-        log(f"  start {i + 1}/{len(starts)}: {outcome.return_status}, objective {outcome.objective:.6g}, "
-            f"{outcome.iterations} iterations")
         if outcome.success and (best is None or outcome.objective < best[0]):
             best = (outcome.objective, outcome.design, lam)
-    baseline_verified, baseline_failure = _verify_or_none(cfg, cfg.params)
     level = None if baseline_verified is None else baseline_verified.sweet_spot.level
     iterations = sum(o.iterations for o in outcomes)
     if best is None:

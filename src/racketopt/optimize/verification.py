@@ -10,7 +10,7 @@ from ..analysis.modal import modes
 from ..analysis.sweetspot import SweetSpot, curve_for_config, peak_to_peak_at
 from ..analysis.sweetspots import three_sweet_spots
 from ..config.customise import is_customisation, variable_baseline
-from ..config.design import reference_point
+from ..config.design import ROBUST_UNITS, reference_point
 from ..config.racket import POINT, SWING_AXIS, free_frequencies, mass_properties
 from ..config.spec_quantities import SPEC_QUANTITIES
 from ..config.params import Params
@@ -126,6 +126,10 @@ def verify(cfg: Config, params: Params, level: float | None = None, values: dict
         record(name, _or_nan(located[o.kind]), o.p - 0.005, o.p + 0.005, "m")
     for i, w in enumerate(c.sweet_spot_windows):  # the re-located spot must lie in its window
         record(f"sweet_spot_window_{i + 1}_{w.kind}", _or_nan(located[w.kind]), *w.interval, "m")
+    for i, (r, lo, hi) in enumerate(c.robust):  # on the verification's own finer rule, each speed integrated
+        rule = robust_nodes(cfg, verification=True, robust=r)
+        value = statistic(verified_values(params, rule, r, cfg.spec, fine), rule, r)
+        record(f"robust_{i + 1}_{r.quantity}", value, lo, hi, ROBUST_UNITS[r.quantity])
     if o.name == "robust" and not np.all(np.isfinite(node_values)):  # no rebound where the ball stayed on
         record("robust_nodes_defined", float(np.mean(np.isfinite(node_values))), 1.0, None, "fraction")
     record_spec(record, cfg, params, values or {})
