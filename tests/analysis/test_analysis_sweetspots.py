@@ -142,3 +142,23 @@ def test_parabola_minimum_finds_a_vertex_between_samples():
     # at the end of the range the best sample stays
     p, v = parabola_minimum(lambda ps: ps, -0.2, 0.2, -0.2, 0.005)
     assert p == -0.2 and v == -0.2
+
+
+def test_without_refinement_the_shock_and_power_spots_are_the_grid_extremes():
+    from pathlib import Path
+
+    import numpy as np
+
+    from racketopt.analysis.sweetspots import three_sweet_spots
+    from racketopt.config import load
+
+    cfg = load(Path(__file__).resolve().parents[2] / "configs" / "rackets" / "babolat_pure_drive_2021.yaml")
+    cfg = cfg.with_changes({"model.formulation": "reciprocal"})
+    coarse = three_sweet_spots(cfg, refine_others=False)
+    fine = three_sweet_spots(cfg)
+    assert np.array_equal(coarse.shock.values, fine.shock.values)  # the same curves
+    assert coarse.shock.spot == coarse.shock.p[int(np.argmin(coarse.shock.values))]
+    assert coarse.power.spot == coarse.power.p[int(np.nanargmax(coarse.power.values))]
+    step = float(coarse.shock.p[1] - coarse.shock.p[0])
+    assert abs(coarse.shock.spot - fine.shock.spot) <= step  # the refined spot is within a grid step
+    assert abs(coarse.power.spot - fine.power.spot) <= step

@@ -204,26 +204,31 @@ def _missing(what: str, p: np.ndarray, finite: np.ndarray) -> str | None:
 
 
 def shock_curve(params: Params, spec: ModelSpec, settings: SimSettings, p: np.ndarray,
-                values: np.ndarray | None = None) -> SpotCurve:
+                values: np.ndarray | None = None, refine: bool = True) -> SpotCurve:
     """The shock curve (peak hand force [N]) on ``p`` [m] and its least value, refined by zooming.
 
     ``values``: the curve on ``p`` when already computed (from the same params, spec, settings).
+    ``refine``: False keeps the grid's least point (no further integration).
     """
     def f(ps):
         return hand_force_peaks(params, ps, spec, settings)
 
     values = f(p) if values is None else values
     i = int(np.argmin(values))
+    if not refine:
+        return SpotCurve("shock", p, values, UNITS["shock"], float(p[i]), float(values[i]))
     step = float(p[1] - p[0])
     spot, best = zoom_minimum(f, float(p[0]), float(p[-1]), float(p[i]), float(values[i]), step, SHOCK_ROUNDS,
                               REFINE_POINTS)
     return SpotCurve("shock", p, values, UNITS["shock"], spot, best)
 
 
-def power_curve(params: Params, spec: ModelSpec, settings: SimSettings, p: np.ndarray) -> SpotCurve:
+def power_curve(params: Params, spec: ModelSpec, settings: SimSettings, p: np.ndarray,
+                refine: bool = True) -> SpotCurve:
     """The power curve (rebound speed [m/s], :func:`rebound_speeds`) on ``p`` [m] and its largest value.
 
-    The maximum is refined by a parabola (:func:`parabola_minimum` of minus the speed).
+    The maximum is refined by a parabola (:func:`parabola_minimum` of minus the speed);
+    ``refine``: False keeps the grid's largest point.
     """
     def f(ps):
         return rebound_speeds(params, ps, spec, settings)
@@ -234,6 +239,8 @@ def power_curve(params: Params, spec: ModelSpec, settings: SimSettings, p: np.nd
     if not finite.any():
         return SpotCurve("power", p, values, UNITS["power"], None, None, message)
     i = int(np.nanargmax(values))
+    if not refine:
+        return SpotCurve("power", p, values, UNITS["power"], float(p[i]), float(values[i]), message)
     spot, best = parabola_minimum(lambda ps: -f(ps), float(p[0]), float(p[-1]), float(p[i]), float(p[1] - p[0]))
     if not np.isfinite(best):  # the refinement's points had no rebound: keep the grid's best
         spot, best = float(p[i]), -float(values[i])
@@ -242,7 +249,7 @@ def power_curve(params: Params, spec: ModelSpec, settings: SimSettings, p: np.nd
 
 def three_sweet_spots(cfg, params: Params | None = None, settings: SimSettings | None = None,
                       level: float | None = None, kinds=KINDS,
-                      vibration: SweetSpot | None = None) -> ThreeSweetSpots:
+                      vibration: SweetSpot | None = None, refine_others: bool = True) -> ThreeSweetSpots:
     """The vibration, shock and power sweet spots of a config's design over its sweep range.
 
     Parameters
@@ -260,6 +267,9 @@ def three_sweet_spots(cfg, params: Params | None = None, settings: SimSettings |
     vibration : SweetSpot, optional
         A vibration curve already refined for this design (e.g. a verification's): used as
         it is instead of refining one again.
+    refine_others : bool
+        False keeps the shock and power sweet spots at the grid's best points (no integration
+        beyond the curves: the explorer's live view).
 
     Returns
     -------
@@ -275,6 +285,6 @@ def three_sweet_spots(cfg, params: Params | None = None, settings: SimSettings |
     if vibration is None:
         vibration = refine_curve(params, cfg.spec, settings, p, ptp, s.level if level is None else level,
                                  s.level_factor)
-    shock = shock_curve(params, cfg.spec, settings, p, hand) if "shock" in kinds else None
-    power = power_curve(params, cfg.spec, settings, p) if "power" in kinds else None
+    shock = shock_curve(params, cfg.spec, settings, p, hand, refine_others) if "shock" in kinds else None
+    power = power_curve(params, cfg.spec, settings, p, refine_others) if "power" in kinds else None
     return ThreeSweetSpots(vibration, shock, power)

@@ -278,7 +278,8 @@ class ExplorerSession:
         cached = getattr(self, "_curve_cache", None)
         if cached is None or cached[0] is not cfg:
             kinds = ("shock", "power") if power_shown(cfg) else ("shock",)
-            self._curve_cache = (cfg, three_sweet_spots(cfg, kinds=kinds))
+            # the shock and power sweet spots at the curve's grid points: no integration beyond the curves
+            self._curve_cache = (cfg, three_sweet_spots(cfg, kinds=kinds, refine_others=False))
         return self._curve_cache[1]
 
     def views(self, cfg: Config) -> Views:

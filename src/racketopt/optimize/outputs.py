@@ -109,7 +109,8 @@ def solve_and_write(cfg: Config, out, log=print) -> SolveResult:
         fig = sweet_spot_figure(
             [("baseline", bc), ("optimum", oc)], f"{cfg.name}: sweet-spot curves (verified)",
             zone=o.zone if o.name == "wide_sweet_spot" else None,
-            target=o.p if o.name in ("place_sweet_spot", "min_peak") else None)
+            target=o.p if o.name in ("place_sweet_spot", "min_peak") else None,
+            geometry=cfg.racket.geometry if cfg.racket is not None else None)
         save_figure(fig, out / "sweet_spot.png")
         written += ["curves.csv", "sweet_spot.png"]
     extra = {}
