@@ -34,9 +34,19 @@ racketopt's objective evaluations come from IPOPT's statistics (``nlpsol.stats()
 the benchmark wraps the solver object that ``build_problem`` returns to read them after
 every start, without changing what ``solve`` does.
 
+Rows 1 and 2 run their starts one after the other in this process (``design.solver.workers:
+1``), as before parallel starts, so that IPOPT's statistics can be read.
+
+Parallel starts (``--parallel N``, or ``--only-parallel``): 4 starts of the config with
+``design.solver.workers`` 1 (serial) and 2, N times each, alternating, with the default
+``simulation.threads`` (one per core) and with ``simulation.threads: 1``; median wall times,
+their ratio, and whether the two results are identical (every number of ``result.json`` but
+the wall time).
+
 Run: ``python benchmarks/bench_solve.py [--maxfev N] [--time-cap S] [--penalty MU]
-[--json PATH]``. No assertions. One run of each (a solve is minutes, not milliseconds);
-timings on a shared 2-core machine vary by tens of percent from run to run.
+[--parallel N] [--only-parallel] [--json PATH]``. No assertions. One run of each (a solve is
+minutes, not milliseconds); timings on a shared 2-core machine vary by tens of percent from run
+to run.
 """
 
 from __future__ import annotations
@@ -44,6 +54,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import sys
 import time
 from pathlib import Path
@@ -248,6 +259,61 @@ def run_nelder_mead(cfg, maxfev: int, time_cap: float, mu: float, progress: int 
             "mu": mu, "samples": t.size}
 
 
+# --------------------------------------------------------------------------- parallel starts
+
+def _comparable(result) -> str:
+    d = result.as_dict()
+    d["solver"].pop("wall_time_s")
+    return json.dumps(d, sort_keys=True, default=str)
+
+
+def run_parallel(cfg, repeat: int, starts: int = 4) -> list[dict]:
+    """Serial (workers 1) against 2 workers, ``repeat`` times each alternating, for two thread settings."""
+    rows = []
+    for threads in (0, 1):
+        changes = {"design.solver.starts": starts, **({"simulation.threads": threads} if threads else {})}
+        walls: dict[int, list[float]] = {1: [], 2: []}
+        results: dict[int, str] = {}
+        objective = {}
+        for k in range(repeat):
+            for workers in ((1, 2) if k % 2 == 0 else (2, 1)):
+                c = cfg.with_changes({**changes, "design.solver.workers": workers})
+                t0 = time.perf_counter()
+                r = optimize.solve(c, log=lambda *a: None)
+                walls[workers].append(time.perf_counter() - t0)
+                text = _comparable(r)
+                if workers in results and results[workers] != text:
+                    raise RuntimeError(f"two solves with workers {workers} differ")
+                results[workers] = text
+                objective[workers] = (r.status, r.nlp_objective, r.optimum_verified.objective)
+                print(f"  [parallel] threads {threads or 'default'}, workers {workers}: "
+                      f"{walls[workers][-1]:.1f} s, {r.status}, objective {r.nlp_objective:.10g}", flush=True)
+        rows.append({"threads": threads or cfg.settings.n_threads, "threads_setting": threads,
+                     "serial_s": walls[1], "parallel_s": walls[2],
+                     "ratio": statistics.median(walls[2]) / statistics.median(walls[1]),
+                     "identical": results[1] == results[2], "objective": objective[1]})
+    return rows
+
+
+def print_parallel(rows, starts: int = 4):
+    print(f"Parallel starts: {starts} starts of {CONFIG.relative_to(ROOT)}, design.solver.workers 1 (serial) "
+          f"and 2; median wall time of {len(rows[0]['serial_s'])} runs each, alternating")
+    header = f"{'simulation.threads':<22} {'serial s':>9} {'2 workers s':>12} {'ratio':>7} {'same result':>12}"
+    print(header)
+    print("-" * len(header))
+    for row in rows:
+        label = f"{row['threads']}" + (" (default)" if not row["threads_setting"] else "")
+        print(f"{label:<22} {statistics.median(row['serial_s']):9.1f} {statistics.median(row['parallel_s']):12.1f} "
+              f"{row['ratio']:7.2f} {'yes' if row['identical'] else 'NO':>12}")
+    for row in rows:
+        print(f"  threads {row['threads']}: serial {', '.join(f'{x:.1f}' for x in row['serial_s'])} s; "
+              f"2 workers {', '.join(f'{x:.1f}' for x in row['parallel_s'])} s; status {row['objective'][0]}, "
+              f"NLP objective {row['objective'][1]!r}, verified {row['objective'][2]!r}")
+    for row in rows:
+        print(f"2 workers / serial = {row['ratio']:.2f} (aim <= 0.6; simulation.threads {row['threads']}), "
+              f"same optimum: {'yes' if row['identical'] else 'NO'}")
+
+
 # --------------------------------------------------------------------------- report
 
 def constraint_summary(verified) -> list[dict]:
@@ -260,10 +326,23 @@ def main(argv=None) -> int:
     ap.add_argument("--time-cap", type=float, default=300.0, help="Nelder-Mead wall-time cap [s] (default 300)")
     ap.add_argument("--penalty", type=float, default=1e4,
                     help="quadratic penalty weight mu on relative violations (default 1e4)")
+    ap.add_argument("--parallel", type=int, default=0,
+                    help="also time 4 starts serial vs 2 workers, this many times each (default 0: not)")
+    ap.add_argument("--only-parallel", action="store_true", help="only the parallel-starts timing (3 runs each "
+                    "unless --parallel says otherwise)")
     ap.add_argument("--json", type=Path, default=None, help="save the figures to this JSON file")
     args = ap.parse_args(argv)
 
-    cfg = load(CONFIG)
+    cfg = load(CONFIG).with_changes({"design.solver.workers": 1})
+    if args.only_parallel:
+        rows = run_parallel(cfg, args.parallel or 3)
+        print()
+        print("machine: " + ", ".join(f"{k} {v}" for k, v in machine_info().items() if k != "threadpools"))
+        print_parallel(rows)
+        if args.json is not None:
+            args.json.parent.mkdir(parents=True, exist_ok=True)
+            args.json.write_text(json.dumps({"parallel": rows, "machine": machine_info()}, indent=2, default=float))
+        return 0
     cfg1 = cfg.with_changes({"design.solver.starts": 1})
     print(f"racketopt single start ({CONFIG.relative_to(ROOT)}, starts = 1)", flush=True)
     r1 = run_racketopt(cfg1, "racketopt, 1 start")
@@ -356,6 +435,10 @@ def main(argv=None) -> int:
     print(f"objective racketopt / Nelder-Mead = {obj3:.3f} (aim <= 1)   [{cfg.design.solver.starts} starts]")
     print(f"racketopt {speed1:.1f} times faster than Nelder-Mead (aim >= 10)   [1 start, same start as Nelder-Mead]")
     print(f"objective racketopt / Nelder-Mead = {obj1:.3f} (aim <= 1)   [1 start]")
+    parallel = run_parallel(cfg, args.parallel) if args.parallel else []
+    if parallel:
+        print()
+        print_parallel(parallel)
 
     if args.json is not None:
         def row(r, extra):
@@ -376,6 +459,7 @@ def main(argv=None) -> int:
                               "status": r1["result"].status}),
                      row(nm, {"nfev": nm["nfev"], "stopped": nm["stopped"], "mu": nm["mu"], "own": nm["own"]})],
             "speedup": {"starts_configured": speed3, "one_start": speed1},
+            "parallel": parallel,
             "objective_ratio": {"starts_configured": obj3, "one_start": obj1},
         }
         args.json.parent.mkdir(parents=True, exist_ok=True)

@@ -22,7 +22,17 @@ alpha with the refined peak-to-peak (``racketopt.metrics.first_peak_to_peak``). 
 scipy baseline the error of its own ``np.ptp`` is shown and, in the last column, the error
 of the refined metric applied to its samples (integrator error alone).
 
-Run: ``python benchmarks/bench_sweep.py [--repeat N] [--json PATH]``. No assertions.
+A second table times one ``sweep`` case: the curve alone against the curve with its refined
+sweet spot and width, refined three ways -- racketopt's batched refinement
+(``racketopt.analysis.refinement``), plain zooming (17 points per round, five rounds for the
+minimum and for each end of the width: racketopt's refinement before the batched one), and the
+scipy alternative a user would write (``minimize_scalar`` bounded between the grid neighbours of
+the curve's best point, ``xatol`` 1e-7 m, and ``brentq`` for each end, ``xtol`` 1e-9 m, each
+evaluation one integration) -- with the number of integrations, the ratio to the curve alone
+and the differences from zooming. ``--study N`` also times ``racketopt batch
+configs/studies/sweetspot_map.yaml`` (400 such cases) N times, median wall time.
+
+Run: ``python benchmarks/bench_sweep.py [--repeat N] [--study N] [--json PATH]``. No assertions.
 """
 
 from __future__ import annotations
@@ -32,7 +42,9 @@ import json
 import os
 import platform
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -40,6 +52,7 @@ import casadi
 import numpy as np
 import scipy
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq, minimize_scalar
 
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
@@ -53,6 +66,8 @@ from racketopt.config import Params  # noqa: E402
 from racketopt.config import SimSettings  # noqa: E402
 from racketopt.simulation import alpha_samples  # noqa: E402
 from racketopt.analysis import peak_to_peak_at  # noqa: E402
+from racketopt.analysis.refinement import refine  # noqa: E402
+from racketopt.analysis.sweetspot import zoom_minimum  # noqa: E402
 
 N_POINTS = 81
 P_MIN, P_MAX = -0.2, 0.2
@@ -91,6 +106,144 @@ def scipy_sweep(params: Params, ps: np.ndarray, t: np.ndarray, method: str, form
     return alphas, np.ptp(alphas, axis=1)
 
 
+def zoom_crossing(f, inside: float, outside: float, level: float, rounds: int = 5, points: int = 17) -> float:
+    """Zooming onto a crossing of the level, then a linear interpolation in the last bracket (one more call)."""
+    for _ in range(rounds):
+        ps = np.linspace(inside, outside, points)
+        values = f(ps)
+        above = np.nonzero(values > level)[0]
+        j = int(above[0]) if above.size else points - 1
+        inside, outside = float(ps[j - 1]), float(ps[j])
+    fi, fo = f(np.array([inside, outside]))
+    return inside if fo == fi else float(inside + (level - fi) * (outside - inside) / (fo - fi))
+
+
+def grid_run(p, values, p_star, level):
+    """Grid indices (j, k) of the run of grid points <= level around the sweet spot."""
+    i = int(np.clip(np.searchsorted(p, p_star), 0, p.size - 1))
+    if values[i] > level:
+        i = int(np.argmin(values))
+    j = k = i
+    while j > 0 and values[j - 1] <= level:
+        j -= 1
+    while k < p.size - 1 and values[k + 1] <= level:
+        k += 1
+    return j, k
+
+
+def refine_zooming(f, p, values, factor=1.5):
+    """Sweet spot, minimum and width by plain zooming (racketopt's refinement before the batched one)."""
+    i = int(np.argmin(values))
+    p_star, v_star = zoom_minimum(f, float(p[0]), float(p[-1]), float(p[i]), float(values[i]), float(p[1] - p[0]))
+    level = factor * v_star
+    j, k = grid_run(p, values, p_star, level)
+    lo = float(p[0]) if j == 0 else zoom_crossing(f, float(p[j]), float(p[j - 1]), level)
+    hi = float(p[-1]) if k == p.size - 1 else zoom_crossing(f, float(p[k]), float(p[k + 1]), level)
+    return p_star, v_star, (lo, hi)
+
+
+def refine_scipy(f, p, values, factor=1.5):
+    """The scipy alternative: bounded Brent minimisation and Brent root finding, one point per integration."""
+    def one(x):
+        return float(f(np.array([x]))[0])
+
+    i = int(np.argmin(values))
+    a, b = float(p[max(i - 1, 0)]), float(p[min(i + 1, p.size - 1)])
+    r = minimize_scalar(one, bounds=(a, b), method="bounded", options={"xatol": 1e-7})
+    p_star, v_star = (float(r.x), float(r.fun)) if r.fun < values[i] else (float(p[i]), float(values[i]))
+    level = factor * v_star
+    j, k = grid_run(p, values, p_star, level)
+    lo = float(p[0]) if j == 0 else brentq(lambda x: one(x) - level, float(p[j - 1]), float(p[j]), xtol=1e-9)
+    hi = float(p[-1]) if k == p.size - 1 else brentq(lambda x: one(x) - level, float(p[k]), float(p[k + 1]),
+                                                    xtol=1e-9)
+    return p_star, v_star, (lo, hi)
+
+
+def refinement_table(repeat: int, threads: int) -> list[dict]:
+    """One sweep case (paper racket, config settings with ``threads``): the curve alone and three refinements."""
+    params, spec = Params(), ModelSpec("paper", "linear")
+    settings = SimSettings(rtol=RTOL, atol=ATOL, threads=threads)
+    ps = np.linspace(P_MIN, P_MAX, N_POINTS)
+    calls = []
+
+    def f(x):
+        calls.append(np.size(x))
+        return peak_to_peak_at(params, x, spec, settings)
+
+    def f_one_stack(x):  # what refine_curve integrates with: one stacked system per call
+        calls.append(np.size(x))
+        return peak_to_peak_at(params, x, spec, SimSettings(rtol=RTOL, atol=ATOL, threads=1))
+
+    def case(method):
+        calls.clear()
+        values = peak_to_peak_at(params, ps, spec, settings)
+        if method == "batched":
+            r = refine(f_one_stack, ps, values)
+            return r.p_min, r.value_min, r.interval, len(calls), sum(calls)
+        out = (refine_zooming if method == "zooming" else refine_scipy)(f, ps, values)
+        return (*out, len(calls), sum(calls))
+
+    methods = {"curve": lambda: peak_to_peak_at(params, ps, spec, settings),
+               "batched": lambda: case("batched"), "zooming": lambda: case("zooming"), "scipy": lambda: case("scipy")}
+    results = {name: fn() for name, fn in methods.items()}  # warm-up (builds the CasADi functions)
+    times: dict[str, list[float]] = {name: [] for name in methods}
+    for k in range(repeat):  # interleaved, so that a change of the machine's load hits every method alike
+        for name, fn in methods.items():
+            if name == "scipy" and k % 3:
+                continue
+            t0 = time.perf_counter()
+            results[name] = fn()
+            times[name].append(time.perf_counter() - t0)
+    timing = {name: {"best": min(x), "median": statistics.median(x), "repeat": len(x)} for name, x in times.items()}
+    curve = timing["curve"]
+    rows = [{"method": f"curve alone ({N_POINTS} points)", "timing": curve, "calls": 0, "points": 0}]
+    for method in ("batched", "zooming", "scipy"):
+        p_star, v_star, interval, n_calls, n_points = results[method]
+        rows.append({"method": {"batched": "curve + batched refinement", "zooming": "curve + zooming (before)",
+                                "scipy": "curve + scipy Brent (bounded) + brentq"}[method],
+                     "timing": timing[method], "calls": n_calls, "points": n_points, "sweet_spot": p_star,
+                     "min_peak_to_peak": v_star, "interval": list(interval)})
+    zoom = rows[2]
+    for row in rows:
+        row["ratio_to_curve"] = row["timing"]["median"] / curve["median"]
+        if "sweet_spot" in row:
+            row["d_sweet_spot_m"] = row["sweet_spot"] - zoom["sweet_spot"]
+            row["d_min_rel"] = row["min_peak_to_peak"] / zoom["min_peak_to_peak"] - 1
+            row["d_edges_m"] = max(abs(a - b) for a, b in zip(row["interval"], zoom["interval"]))
+    return rows
+
+
+def print_refinement(rows, threads):
+    print(f"One sweep case: {N_POINTS}-point curve, refined sweet spot and width (level 1.5 x minimum), "
+          f"simulation.threads = {threads}; median of N interleaved runs after one warm-up (scipy: every third)")
+    header = (f"{'case':<40} {'median ms':>10} {'best ms':>8} {'x curve':>8} {'integrations':>12} "
+              f"{'points':>7} {'d spot m':>9} {'d min rel':>9} {'d edges m':>9}")
+    print(header)
+    print("-" * len(header))
+    for row in rows:
+        tm = row["timing"]
+        extra = ""
+        if "d_sweet_spot_m" in row:
+            extra = f" {row['d_sweet_spot_m']:9.1e} {row['d_min_rel']:9.1e} {row['d_edges_m']:9.1e}"
+        print(f"{row['method']:<40} {tm['median'] * 1e3:10.2f} {tm['best'] * 1e3:8.2f} {row['ratio_to_curve']:8.2f} "
+              f"{row['calls']:12d} {row['points']:7d}{extra}")
+    print("(d = difference from zooming; integrations and points: of the refinement, besides the curve's)")
+
+
+def study_times(runs: int) -> list[float]:
+    """Wall times [s] of ``racketopt batch configs/studies/sweetspot_map.yaml`` into fresh folders."""
+    times = []
+    for _ in range(runs):
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            study = str(ROOT / "configs/studies/sweetspot_map.yaml")
+            subprocess.run([sys.executable, "-m", "racketopt", "batch", study, "--out", str(Path(tmp) / "out")],
+                           check=True, capture_output=True,
+                           env={**os.environ, "MPLBACKEND": "Agg"})
+            times.append(time.perf_counter() - t0)
+    return times
+
+
 def machine_info() -> dict:
     info = {
         "python": platform.python_version(),
@@ -126,6 +279,8 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=10, help="timed calls per method (default 10)")
     ap.add_argument("--slow-repeat", type=int, default=None,
                     help="timed calls for the slow scipy methods RK45/LSODA (default repeat//3, >= 2)")
+    ap.add_argument("--study", type=int, default=0,
+                    help="also time racketopt batch configs/studies/sweetspot_map.yaml this many times")
     ap.add_argument("--json", type=Path, default=None, help="save the figures to this JSON file")
     args = ap.parse_args(argv)
     if args.repeat < 1:
@@ -228,6 +383,21 @@ def main(argv=None) -> int:
     print(f"racketopt vs solve_ivp: {speedup:.1f} times faster (aim >= 10)")
     print(f"racketopt vs exact: {vs_exact:.1f} times the exact solution's time (aim <= 5)")
 
+    print()
+    refinement = {}
+    for threads in (1, base.n_threads):
+        if threads in refinement:
+            continue
+        refinement[threads] = refinement_table(args.repeat, threads)
+        print_refinement(refinement[threads], threads)
+        print(f"one sweep case = {refinement[threads][1]['ratio_to_curve']:.2f} x the curve alone (aim <= 2; "
+              f"threads {threads})")
+        print()
+    study = study_times(args.study) if args.study else []
+    if study:
+        print(f"racketopt batch configs/studies/sweetspot_map.yaml (400 cases, default workers): median "
+              f"{statistics.median(study):.1f} s wall over {len(study)} runs ({', '.join(f'{x:.1f}' for x in study)})")
+
     if args.json is not None:
         payload = {"case": {"points": N_POINTS, "p_range": [P_MIN, P_MAX], "window_s": WINDOW,
                             "samples": N_SAMPLES, "rtol": RTOL, "atol": ATOL,
@@ -235,7 +405,9 @@ def main(argv=None) -> int:
                    "machine": info, "rows": out_rows,
                    "exact_sweet_spot_grid_m": float(ps[i_ex]),
                    "racketopt_vs_solve_ivp_speedup": speedup,
-                   "racketopt_over_exact_time": vs_exact}
+                   "racketopt_over_exact_time": vs_exact,
+                   "sweep_case": {str(th): rows for th, rows in refinement.items()},
+                   "study_wall_s": study}
         args.json.parent.mkdir(parents=True, exist_ok=True)
         tmp = args.json.with_suffix(args.json.suffix + ".tmp")
         tmp.write_text(json.dumps(payload, indent=2))

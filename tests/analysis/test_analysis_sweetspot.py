@@ -3,7 +3,10 @@
 The reference curve is the first peak-to-peak of the exact angular acceleration
 (tests/reference.py, matrix exponential, no racketopt) sampled every 1 us over the 5 ms
 window (sampling error (omega dt)^2 / 8 < 1e-6 of the amplitude), on a p grid of 0.5 mm,
-then 0.01 mm within 1 mm of the minimum; width edges come from bisection on the exact curve.
+then 0.01 mm within 1 mm of the minimum, then golden-section search; width edges come from
+bisection on the exact curve. The batched refinement is also checked against plain zooming
+(17 points per round, five rounds: the refinement racketopt had before) on designs of the
+sweet-spot map study.
 """
 
 from __future__ import annotations
@@ -14,7 +17,9 @@ import pytest
 from racketopt.config import load
 from racketopt.config import ModelSpec
 from racketopt.config import ParameterError
-from racketopt.analysis import sweet_spot_curve
+from racketopt.analysis import peak_to_peak_at, sweet_spot_curve
+from racketopt.analysis import sweetspot as sweetspot_module
+from racketopt.analysis.sweetspot import zoom_minimum
 
 WINDOW = 0.005
 T_EXACT = np.linspace(0.0, WINDOW, 5001)  # 1 us samples
@@ -49,6 +54,24 @@ class ExactCurve:
         vf = self(pf)
         j = int(np.argmin(vf))
         return float(pf[j]), float(vf[j]), pg, vg
+
+    def golden_minimum(self, lo, hi, tol=1e-9):
+        """(p, value) of the minimum on [lo, hi] by golden-section search (the curve is unimodal there)."""
+        g = (np.sqrt(5) - 1) / 2
+        a, b = lo, hi
+        c, d = b - g * (b - a), a + g * (b - a)
+        fc, fd = self([c])[0], self([d])[0]
+        while b - a > tol:
+            if fc < fd:
+                b, d, fd = d, c, fc
+                c = b - g * (b - a)
+                fc = self([c])[0]
+            else:
+                a, c, fc = c, d, fd
+                d = a + g * (b - a)
+                fd = self([d])[0]
+        p = 0.5 * (a + b)
+        return p, float(self([p])[0])
 
     def crossing(self, p_in, p_out, level, iters=40):
         """Bisection for the point between p_in (curve <= level) and p_out (> level)."""
@@ -211,3 +234,66 @@ def test_level_below_the_minimum_gives_zero_width(cfg, curves):
 def test_bad_range_raises(cfg, kw, error):
     with pytest.raises(error):
         _curve(cfg, **kw)
+
+
+def test_refinement_matches_the_exact_curve_to_a_micrometre(curves, exact_paper):
+    """Sweet spot, minimum and both ends of the width, against golden-section search and bisection on the
+    exact curve (its 1 us np.ptp differs from racketopt's refined peaks by ~1e-6 of the amplitude)."""
+    curve = curves[81]
+    exact, p_grid, _, _, _ = exact_paper
+    p_true, v_true = exact.golden_minimum(p_grid - 2e-5, p_grid + 2e-5)
+    assert abs(curve.sweet_spot - p_true) <= 1e-6, (curve.sweet_spot, p_true)
+    assert curve.min_peak_to_peak == pytest.approx(v_true, rel=3e-6)
+    lo = exact.crossing(curve.interval[0] + 1e-4, curve.interval[0] - 1e-4, curve.level)
+    hi = exact.crossing(curve.interval[1] - 1e-4, curve.interval[1] + 1e-4, curve.level)
+    assert abs(curve.interval[0] - lo) <= 1e-6 and abs(curve.interval[1] - hi) <= 1e-6, (curve.interval, lo, hi)
+
+
+def _zoom_crossing(f, inside, outside, level, rounds=5, points=17):
+    """Zooming onto a crossing of the level: the refinement racketopt had before the batched one."""
+    for _ in range(rounds):
+        ps = np.linspace(inside, outside, points)
+        values = f(ps)
+        above = np.nonzero(values > level)[0]
+        j = int(above[0]) if above.size else points - 1
+        inside, outside = float(ps[j - 1]), float(ps[j])
+    fi, fo = f(np.array([inside, outside]))
+    return inside if fo == fi else float(inside + (level - fi) * (outside - inside) / (fo - fi))
+
+
+@pytest.mark.parametrize("k2, k3", [(2.8e5, 6.0e4), (1.4e5, 3.0e4), (2.1368421e5, 6.7894737e4), (4.2e5, 1.2e5),
+                                    (3.5e5, 1.2e5)])
+def test_refinement_agrees_with_zooming(cfg, k2, k3, monkeypatch):
+    """Designs of configs/studies/sweetspot_map.yaml (a flat minimum, a kink, a curve the models need three
+    integrations for): the same sweet spot, minimum and width as plain zooming, in at most three
+    integrations besides the curve's."""
+    params = cfg.params.replace(k2=k2, k3=k3)
+    p = np.linspace(-0.2, 0.2, 81)
+    values = peak_to_peak_at(params, p, cfg.spec, cfg.settings)
+    calls = []
+
+    def counted(*args):
+        calls.append(1)
+        return peak_to_peak_at(*args)
+
+    monkeypatch.setattr(sweetspot_module, "peak_to_peak_at", counted)
+    curve = sweetspot_module.refine_curve(params, cfg.spec, cfg.settings, p, values, None, 1.5)
+    monkeypatch.undo()
+    assert len(calls) <= 3
+
+    def f(ps):
+        return peak_to_peak_at(params, ps, cfg.spec, cfg.settings)
+
+    i = int(np.argmin(values))
+    p_zoom, v_zoom = zoom_minimum(f, -0.2, 0.2, float(p[i]), float(values[i]), float(p[1] - p[0]))
+    assert abs(curve.sweet_spot - p_zoom) <= 1e-6
+    assert curve.min_peak_to_peak == pytest.approx(v_zoom, rel=2e-6)
+    level = 1.5 * v_zoom
+    below = np.nonzero(values <= level)[0]
+    j, k = below[0], below[-1]  # a single run of grid points below the level on these curves
+    assert np.all(values[j:k + 1] <= level)
+    lo = float(p[0]) if j == 0 else _zoom_crossing(f, float(p[j]), float(p[j - 1]), level)
+    hi = float(p[-1]) if k == p.size - 1 else _zoom_crossing(f, float(p[k]), float(p[k + 1]), level)
+    # (the two levels differ by 1.5 x the two minima's difference, ~1e-6 relative: ~1e-7 m at the edges)
+    assert curve.interval[0] == pytest.approx(lo, abs=1e-6) and curve.interval[1] == pytest.approx(hi, abs=1e-6)
+    assert tuple(curve.clipped) == (j == 0, k == p.size - 1)

@@ -83,7 +83,7 @@ def test_a_script_from_stdin_without_a_main_guard_solves_in_parallel(serial, tmp
     """The workers must not run the caller's script again (it has no guard, and no file)."""
     script = STDIN_SCRIPT.format(problem=json.dumps(PROBLEM))
     out = subprocess.run([sys.executable, "-"], input=script, capture_output=True, text=True, timeout=300,
-                         cwd=tmp_path, env={**os.environ, "MPLBACKEND": "Agg"})
+                         cwd=tmp_path, env={**os.environ, "MPLBACKEND": "Agg"}, check=False)
     assert out.returncode == 0, out.stderr[-2000:]
     assert json.loads(out.stdout.strip().splitlines()[-1]) == _comparable(serial)
 
@@ -110,9 +110,8 @@ def test_run_calls_keeps_the_order_and_uses_both_ends():
 
 def test_run_calls_raises_the_first_failure():
     calls = [(math.sqrt, (4.0,)), (divmod, (1, 0)), (math.sqrt, (9.0,))]
-    with pytest.raises(ZeroDivisionError):
-        with worker_pool(1) as pool:
-            run_calls(pool, 1, calls)
+    with pytest.raises(ZeroDivisionError), worker_pool(1) as pool:
+        run_calls(pool, 1, calls)
 
 
 @pytest.mark.parametrize("value, message", [("-1", "design.solver.workers"), ("1.5", "design.solver.workers"),

@@ -1,14 +1,16 @@
 """The sweet-spot curve (first peak-to-peak against impact point), its minimum and width.
 
 The curve usually has a kink at its minimum (the extreme of alpha jumps from one
-oscillation to another), so the minimum is refined by repeated zooming on a finer grid
-around the best point, not by fitting a parabola. Each zoom step is one mapped
-integration of all its points.
+oscillation to another), so the minimum is not found by fitting one parabola. The minimum and
+both ends of the width are refined together by :func:`racketopt.analysis.refinement.refine`:
+each round evaluates every point the three need in one mapped integration, and local models of
+the curve's smooth branches predict the next points, so a curve is usually refined in two
+integrations (about 25 and 7 points) besides its own.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -17,7 +19,9 @@ from ..config.settings import SimSettings
 from ..config.spec import ModelSpec
 from ..simulation.integrators import impact_samples
 from .peaks import first_peak_to_peak, release_estimates
+from .refinement import refine
 
+#: Points per round and rounds of :func:`zoom_minimum` (the shock sweet spot's refinement).
 ZOOM_POINTS = 17
 ZOOM_ROUNDS = 5
 
@@ -95,54 +99,6 @@ def zoom_minimum(f, lo: float, hi: float, p_best: float, value_best: float, grid
     return p_best, value_best
 
 
-def _zoom_crossing(f, inside: float, outside: float, level: float) -> float:
-    """Point between ``inside`` (f <= level) and ``outside`` (f > level) where f crosses level."""
-    for _ in range(ZOOM_ROUNDS):
-        ps = np.linspace(inside, outside, ZOOM_POINTS)
-        values = f(ps)
-        above = np.nonzero(values > level)[0]
-        j = int(above[0]) if above.size else ZOOM_POINTS - 1
-        inside, outside = float(ps[j - 1]), float(ps[j])
-    # final linear interpolation inside the last (tiny) bracket
-    fi, fo = f(np.array([inside, outside]))
-    if fo == fi:
-        return inside
-    return float(inside + (level - fi) * (outside - inside) / (fo - fi))
-
-
-def locate_sweet_spot(p: np.ndarray, values: np.ndarray, f):
-    """Refined (sweet spot, minimum) from a sampled curve and the curve function ``f``."""
-    i = int(np.argmin(values))
-    step = float(p[1] - p[0]) if p.size > 1 else 0.0
-    return zoom_minimum(f, float(p[0]), float(p[-1]), float(p[i]), float(values[i]), step)
-
-
-def width_at(p: np.ndarray, values: np.ndarray, f, p_star: float, minimum: float, level: float):
-    """Connected interval around the sweet spot ``p_star`` (curve value ``minimum``) where
-    the curve stays <= ``level``.
-
-    Returns
-    -------
-    (lo, hi), (clipped_low, clipped_high)
-    """
-    if level < minimum:
-        return (p_star, p_star), (False, False)  # nothing is below the level
-    i = int(np.clip(np.searchsorted(p, p_star), 0, p.size - 1))
-    if values[i] > level:  # the grid point next to the refined minimum may sit above L
-        i = int(np.argmin(values))
-    below = values <= level
-    j = i
-    while j > 0 and below[j - 1]:
-        j -= 1
-    k = i
-    while k < p.size - 1 and below[k + 1]:
-        k += 1
-    clipped_low, clipped_high = j == 0, k == p.size - 1
-    lo = float(p[0]) if clipped_low else _zoom_crossing(f, float(p[j]), float(p[j - 1]), level)
-    hi = float(p[-1]) if clipped_high else _zoom_crossing(f, float(p[k]), float(p[k + 1]), level)
-    return (min(lo, p_star), max(hi, p_star)), (clipped_low, clipped_high)
-
-
 def sweet_spot_curve(params: Params = Params(), spec: ModelSpec = ModelSpec(),
                      settings: SimSettings = SimSettings(), p_min: float | None = None,
                      p_max: float | None = None, points: int = 81, level: float | None = None,
@@ -187,18 +143,23 @@ def refine_curve(params: Params, spec: ModelSpec, settings: SimSettings, p: np.n
                  level: float | None = None, level_factor: float = 1.5) -> SweetSpot:
     """The sweet spot and width of a sampled curve: ``values`` [rad/s^2] = first peak-to-peak at ``p`` [m].
 
-    The refinements integrate again (:func:`peak_to_peak_at`); ``values`` must come from the
-    same ``params``, ``spec`` and ``settings`` (e.g. from one integration that also gave the
-    hand force).
+    The refinement integrates again (:func:`peak_to_peak_at`, usually twice, see
+    :func:`racketopt.analysis.refinement.refine`), each call one stacked CVODES system whatever
+    ``settings.threads`` (spread over threads, its 7 to 25 points would cost more CPU and no less
+    wall time); ``values`` must come from the same ``params``, ``spec`` and ``settings`` (e.g.
+    from one integration that also gave the hand force). The minimum is the curve's least value
+    near the grid's best point to :data:`~racketopt.analysis.refinement.VALUE_TOL` of itself (at a
+    kink that places it to ~1e-7 m); each end of the width is interpolated inside a bracket of
+    +- :data:`~racketopt.analysis.refinement.EDGE_RESOLUTION` grid spacings.
     """
-    def f(ps):
-        return peak_to_peak_at(params, ps, spec, settings)
+    one_stack = replace(settings, threads=1)  # a few points per call: threads would cost more than they save
 
-    p_star, v_star = locate_sweet_spot(p, values, f)
-    L = float(level) if level is not None else level_factor * v_star
-    interval, clipped = width_at(p, values, f, p_star, v_star, L)
-    return SweetSpot(p=p, peak_to_peak=values, sweet_spot=p_star, min_peak_to_peak=v_star,
-                     level=L, interval=interval, width=interval[1] - interval[0], clipped=clipped)
+    def f(ps):
+        return peak_to_peak_at(params, ps, spec, one_stack)
+
+    r = refine(f, p, values, level, level_factor)
+    return SweetSpot(p=p, peak_to_peak=values, sweet_spot=r.p_min, min_peak_to_peak=r.value_min,
+                     level=r.level, interval=r.interval, width=r.interval[1] - r.interval[0], clipped=r.clipped)
 
 
 def curve_for_config(cfg, params: Params | None = None, settings: SimSettings | None = None,
