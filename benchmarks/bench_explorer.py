@@ -1,12 +1,12 @@
 """Explorer latency, measured in the browser: from a slider change to the updated views.
 
 Starts ``racketopt explore`` on a free port, drives headless Chromium (system package) with
-Playwright, moves the k1 slider one step at a time and measures, per move, the wall time
+Playwright, moves the k1 slider (``--knob``: another) one step at a time and measures, per move, the wall time
 from the key press until the page shows the new views (the sweet-spot line carries the
 time the server took to compute them, so a changed line means new views arrived). Prints
 the median and 90th percentile beside the server's own compute time.
 
-    python benchmarks/bench_explorer.py [CONFIG] [--moves 20]
+    python benchmarks/bench_explorer.py [CONFIG] [--moves 20] [--knob k1]
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("config", nargs="?", default=str(ROOT / "configs" / "paper_baseline.yaml"))
     ap.add_argument("--moves", type=int, default=20)
+    ap.add_argument("--knob", default="k1", help="the slider moved (a model parameter, or lead_g-12_oclock, ...)")
     args = ap.parse_args()
     from playwright.sync_api import sync_playwright
 
@@ -52,7 +53,7 @@ def main() -> None:
             def state():
                 return page.locator("#spot").inner_text(), page.locator("#views-ms").inner_text()
 
-            handle = page.locator(".knob-k1 .noUi-handle")
+            handle = page.locator(f".knob-{args.knob} .noUi-handle")
             handle.focus()
             latencies, computes = [], []
             for i in range(args.moves):

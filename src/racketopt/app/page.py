@@ -28,6 +28,8 @@ SPEC_KNOBS = (("mass_g", "mass [g]"), ("balance_cm", "balance [cm from the butt]
               ("swingweight_kgcm2", "swingweight [kg cm²]"), ("ra", "RA stiffness rating [-]"),
               ("frequency_hz", "frame frequency [Hz]"))
 CURRENT, BASELINE = "#1f77b4", "#999999"
+#: The tab of the shock and power curves (its data are sent only while it is shown).
+SHOCK_TAB = 2
 TD = " style='border-bottom:1px solid #ddd;padding:2px 10px;text-align:left'"
 
 
@@ -208,9 +210,11 @@ class ExplorerPage:
         for i, color in enumerate(("#1f77b4", "#ff7f0e", "#2ca02c")):
             shapes.line("rod", f"m{i}", source=self.shapes, color=color, legend_label=f"mode {i + 1}")
         shapes.legend.location = "top_left"
-        return Tabs(tabs=[TabPanel(child=column(curve, alpha), title="sweet spot and α(t)"),
-                          TabPanel(child=column(spec_fig, shapes), title="spectrum and modes"),
-                          TabPanel(child=self._other_figures(v), title="shock and power")])
+        self.tabs = Tabs(tabs=[TabPanel(child=column(curve, alpha), title="sweet spot and α(t)"),
+                               TabPanel(child=column(spec_fig, shapes), title="spectrum and modes"),
+                               TabPanel(child=self._other_figures(v), title="shock and power")])
+        self.tabs.on_change("active", lambda _a, _o, _n: self.refresh())
+        return self.tabs
 
     def _other_figures(self, v: Views):
         """The shock (peak hand force) and power (rebound speed) curves with their sweet spots."""
@@ -323,9 +327,10 @@ class ExplorerPage:
         self.alpha.data = {"t": v.t_ms, "alpha": v.alpha / 1e3}
         self.spectrum.data = {"f": v.frequency, "a": v.amplitude / 1e3}
         self.shapes.data = self._shape_data(v)
-        self.others.data = _other_data(v)
-        marks = _spot_marks(v)
-        self.shock_spot.data, self.power_spot.data = marks["shock"], marks["power"]
+        if self.tabs.active == SHOCK_TAB:  # hidden figures get their data when their tab is shown
+            self.others.data = _other_data(v)
+            marks = _spot_marks(v)
+            self.shock_spot.data, self.power_spot.data = marks["shock"], marks["power"]
         for span, f in zip(self.mode_spans, v.mode_hz[:3]):
             span.location = float(f)
         self.point_line.location = float(self.session.axis_of(self.session.current, [v.impact_point])[0][0])
