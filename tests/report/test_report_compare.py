@@ -121,6 +121,8 @@ def test_html_is_self_contained(compared):
 def test_no_nan_anywhere(compared):
     for name in ("compare.csv", "compare.md", "compare.html", "compare.json"):
         text = (compared / name).read_text()
+        # the embedded figures are base64: "/inf+" in their bytes is not a number
+        text = re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", text)
         assert not re.search(r"\bnan\b|\binf\b", text, re.IGNORECASE), name
 
 
