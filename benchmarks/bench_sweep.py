@@ -58,7 +58,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from tests.reference import exact_alpha, state_matrix  # noqa: E402
+from tests.reference import exact_alpha, state_matrix, zoom_crossing  # noqa: E402
 
 from racketopt.analysis import first_peak_to_peak  # noqa: E402
 from racketopt.config import ModelSpec  # noqa: E402
@@ -104,18 +104,6 @@ def scipy_sweep(params: Params, ps: np.ndarray, t: np.ndarray, method: str, form
             raise RuntimeError(f"solve_ivp {method} failed at p = {p}: {sol.message}")
         alphas[i] = (A @ sol.y)[6]
     return alphas, np.ptp(alphas, axis=1)
-
-
-def zoom_crossing(f, inside: float, outside: float, level: float, rounds: int = 5, points: int = 17) -> float:
-    """Zooming onto a crossing of the level, then a linear interpolation in the last bracket (one more call)."""
-    for _ in range(rounds):
-        ps = np.linspace(inside, outside, points)
-        values = f(ps)
-        above = np.nonzero(values > level)[0]
-        j = int(above[0]) if above.size else points - 1
-        inside, outside = float(ps[j - 1]), float(ps[j])
-    fi, fo = f(np.array([inside, outside]))
-    return inside if fo == fi else float(inside + (level - fi) * (outside - inside) / (fo - fi))
 
 
 def grid_run(p, values, p_star, level):

@@ -196,3 +196,18 @@ def energy(params: Any, p: float, states: np.ndarray) -> np.ndarray:
     kinetic = 0.5 * (d["m1"] * v1**2 + d["m2"] * v2**2 + d["I"] * om**2 + d["m3"] * v3**2)
     springs = 0.5 * (d["k1"] * d1**2 + d["k2"] * d2**2 + d["k3"] * d3**2)
     return kinetic + springs
+
+
+def zoom_crossing(f, inside: float, outside: float, level: float, rounds: int = 5, points: int = 17) -> float:
+    """Where a curve ``f`` crosses ``level`` between ``inside`` (below) and ``outside`` (above), by the
+    zooming racketopt used before its batched refinement: ``rounds`` grids of ``points``, then a linear
+    interpolation in the last bracket (one more call). The reference of the refinement's tests and
+    benchmark."""
+    for _ in range(rounds):
+        ps = np.linspace(inside, outside, points)
+        values = f(ps)
+        above = np.nonzero(values > level)[0]
+        j = int(above[0]) if above.size else points - 1
+        inside, outside = float(ps[j - 1]), float(ps[j])
+    fi, fo = f(np.array([inside, outside]))
+    return inside if fo == fi else float(inside + (level - fi) * (outside - inside) / (fo - fi))

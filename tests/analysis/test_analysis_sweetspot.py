@@ -249,21 +249,9 @@ def test_refinement_matches_the_exact_curve_to_a_micrometre(curves, exact_paper)
     assert abs(curve.interval[0] - lo) <= 1e-6 and abs(curve.interval[1] - hi) <= 1e-6, (curve.interval, lo, hi)
 
 
-def _zoom_crossing(f, inside, outside, level, rounds=5, points=17):
-    """Zooming onto a crossing of the level: the refinement racketopt had before the batched one."""
-    for _ in range(rounds):
-        ps = np.linspace(inside, outside, points)
-        values = f(ps)
-        above = np.nonzero(values > level)[0]
-        j = int(above[0]) if above.size else points - 1
-        inside, outside = float(ps[j - 1]), float(ps[j])
-    fi, fo = f(np.array([inside, outside]))
-    return inside if fo == fi else float(inside + (level - fi) * (outside - inside) / (fo - fi))
-
-
 @pytest.mark.parametrize("k2, k3", [(2.8e5, 6.0e4), (1.4e5, 3.0e4), (2.1368421e5, 6.7894737e4), (4.2e5, 1.2e5),
                                     (3.5e5, 1.2e5)])
-def test_refinement_agrees_with_zooming(cfg, k2, k3, monkeypatch):
+def test_refinement_agrees_with_zooming(cfg, k2, k3, monkeypatch, ref):
     """Designs of configs/studies/sweetspot_map.yaml (a flat minimum, a kink, a curve the models need three
     integrations for): the same sweet spot, minimum and width as plain zooming, in at most three
     integrations besides the curve's."""
@@ -292,8 +280,8 @@ def test_refinement_agrees_with_zooming(cfg, k2, k3, monkeypatch):
     below = np.nonzero(values <= level)[0]
     j, k = below[0], below[-1]  # a single run of grid points below the level on these curves
     assert np.all(values[j:k + 1] <= level)
-    lo = float(p[0]) if j == 0 else _zoom_crossing(f, float(p[j]), float(p[j - 1]), level)
-    hi = float(p[-1]) if k == p.size - 1 else _zoom_crossing(f, float(p[k]), float(p[k + 1]), level)
+    lo = float(p[0]) if j == 0 else ref.zoom_crossing(f, float(p[j]), float(p[j - 1]), level)
+    hi = float(p[-1]) if k == p.size - 1 else ref.zoom_crossing(f, float(p[k]), float(p[k + 1]), level)
     # (the two levels differ by 1.5 x the two minima's difference, ~1e-6 relative: ~1e-7 m at the edges)
     assert curve.interval[0] == pytest.approx(lo, abs=1e-6) and curve.interval[1] == pytest.approx(hi, abs=1e-6)
     assert tuple(curve.clipped) == (j == 0, k == p.size - 1)

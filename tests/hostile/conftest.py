@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import pytest
 
+from racketopt.cli import main
 from racketopt.config import load
 from racketopt.optimize import solve_and_write
 
@@ -51,3 +53,20 @@ def small_solve(small_solve_config, tmp_path_factory) -> Path:
     result = solve_and_write(load(small_solve_config), out, log=lambda *a: None)
     assert result.status == "optimal", result.message
     return out
+
+
+def _refused(argv, capsys, out: Path) -> str:
+    t0 = time.perf_counter()
+    code = main([str(a) for a in argv] + ["--out", str(out)])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and "Traceback" not in err, err
+    assert time.perf_counter() - t0 < 5.0
+    assert not out.exists()
+    return err
+
+
+@pytest.fixture
+def refused():
+    """``refused(argv, capsys, out)``: the command is refused at once (exit 2, one line on stderr, which it
+    returns; no traceback; ``out`` not written)."""
+    return _refused

@@ -3,7 +3,6 @@ nothing written, never a runaway."""
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import pytest
@@ -31,32 +30,22 @@ HOSTILE = {
 }
 
 
-def _refused(argv, capsys, out: Path) -> str:
-    t0 = time.perf_counter()
-    code = main([str(a) for a in argv] + ["--out", str(out)])
-    err = capsys.readouterr().err.strip()
-    assert code == 2 and len(err.splitlines()) == 1 and "Traceback" not in err, err
-    assert time.perf_counter() - t0 < 5.0
-    assert not out.exists()
-    return err
-
-
 @pytest.mark.parametrize("name", HOSTILE)
-def test_hostile_hits_files_are_refused_in_a_moment(tmp_path, capsys, name):
+def test_hostile_hits_files_are_refused_in_a_moment(tmp_path, capsys, name, refused):
     data, words = HOSTILE[name]
     path = tmp_path / f"{name}.yaml"
     path.write_bytes(data)
-    err = _refused(["compare", FRAME, "--hits", path], capsys, tmp_path / "out")
+    err = refused(["compare", FRAME, "--hits", path], capsys, tmp_path / "out")
     assert words in err and f"{name}.yaml" in err
 
 
-def test_a_folder_or_a_device_as_the_hits_file(tmp_path, capsys):
-    assert "is a folder" in _refused(["compare", FRAME, "--hits", tmp_path], capsys, tmp_path / "out")
-    assert "/dev/zero" in _refused(["compare", FRAME, "--hits", "/dev/zero"], capsys, tmp_path / "out")
+def test_a_folder_or_a_device_as_the_hits_file(tmp_path, capsys, refused):
+    assert "is a folder" in refused(["compare", FRAME, "--hits", tmp_path], capsys, tmp_path / "out")
+    assert "/dev/zero" in refused(["compare", FRAME, "--hits", "/dev/zero"], capsys, tmp_path / "out")
 
 
-def test_too_many_rackets_are_refused_before_any_work(tmp_path, capsys):
-    err = _refused(["compare", *[FRAME] * (MAX_RACKETS + 1)], capsys, tmp_path / "out")
+def test_too_many_rackets_are_refused_before_any_work(tmp_path, capsys, refused):
+    err = refused(["compare", *[FRAME] * (MAX_RACKETS + 1)], capsys, tmp_path / "out")
     assert f"at most {MAX_RACKETS}" in err
 
 

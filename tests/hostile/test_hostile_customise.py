@@ -3,28 +3,16 @@ nothing written, in a moment."""
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import pytest
 import yaml
 
-from racketopt.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 FRAME = ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml"
 LEAD = ROOT / "configs" / "customise" / "pure_drive_lead.yaml"
 FRONT = ROOT / "configs" / "pareto_vibration_power.yaml"
-
-
-def _refused(argv, capsys, out: Path) -> str:
-    t0 = time.perf_counter()
-    code = main([str(a) for a in argv] + ["--out", str(out)])
-    err = capsys.readouterr().err.strip()
-    assert code == 2 and len(err.splitlines()) == 1 and "Traceback" not in err, err
-    assert time.perf_counter() - t0 < 5.0
-    assert not out.exists()
-    return err
 
 
 def _edited(tmp_path, source: Path, edit) -> Path:
@@ -50,10 +38,10 @@ HOSTILE_DESIGNS = {
 
 
 @pytest.mark.parametrize("name", HOSTILE_DESIGNS)
-def test_hostile_customisation_problems_are_refused(tmp_path, capsys, name):
+def test_hostile_customisation_problems_are_refused(tmp_path, capsys, name, refused):
     edit, words = HOSTILE_DESIGNS[name]
     path = _edited(tmp_path, LEAD, edit)
-    err = _refused(["solve", path], capsys, tmp_path / "out")
+    err = refused(["solve", path], capsys, tmp_path / "out")
     assert words in err and "edited.yaml" in err
 
 
@@ -73,18 +61,18 @@ HOSTILE_ROBUST = {
 
 
 @pytest.mark.parametrize("name", HOSTILE_ROBUST)
-def test_hostile_robust_objectives_are_refused(tmp_path, capsys, name):
+def test_hostile_robust_objectives_are_refused(tmp_path, capsys, name, refused):
     objective, words = HOSTILE_ROBUST[name]
     path = _edited(tmp_path, FRAME, lambda d: d.update({"design": {"variables": {"k2": [1e5, 4e5]},
                                                                    "objective": objective}}))
-    err = _refused(["solve", path], capsys, tmp_path / "out")
+    err = refused(["solve", path], capsys, tmp_path / "out")
     assert words in err and "design.objective" in err
 
 
-def test_a_robust_hit_distribution_keeps_the_line_of_its_key(tmp_path, capsys):
+def test_a_robust_hit_distribution_keeps_the_line_of_its_key(tmp_path, capsys, refused):
     path = _edited(tmp_path, FRAME, lambda d: d.update({"design": {"variables": {"k2": [1e5, 4e5]}, "objective": {
         "name": "robust", "quantity": "vibration", "hits": {"from_tip_cm": {"mean": 17, "sd": "wide"}}}}}))
-    err = _refused(["solve", path], capsys, tmp_path / "out")
+    err = refused(["solve", path], capsys, tmp_path / "out")
     assert "design.objective.hits.from_tip_cm.sd" in err and "edited.yaml:" in err
 
 
@@ -97,14 +85,14 @@ HOSTILE_FRONTS = {
 
 
 @pytest.mark.parametrize("name", HOSTILE_FRONTS)
-def test_hostile_fronts_are_refused(tmp_path, capsys, name):
+def test_hostile_fronts_are_refused(tmp_path, capsys, name, refused):
     pareto, words = HOSTILE_FRONTS[name]
     path = _edited(tmp_path, FRONT, lambda d: d.update({"pareto": pareto}))
-    err = _refused(["pareto", path], capsys, tmp_path / "out")
+    err = refused(["pareto", path], capsys, tmp_path / "out")
     assert words in err and "pareto" in err
 
 
 @pytest.mark.parametrize("target", ["/dev/zero", "folder", "missing.yaml"])
-def test_match_refuses_a_device_a_folder_or_a_missing_file(tmp_path, capsys, target):
+def test_match_refuses_a_device_a_folder_or_a_missing_file(tmp_path, capsys, target, refused):
     path = tmp_path if target == "folder" else Path(target) if target.startswith("/") else tmp_path / target
-    _refused(["match", FRAME, path], capsys, tmp_path / "out")
+    refused(["match", FRAME, path], capsys, tmp_path / "out")

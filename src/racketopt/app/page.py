@@ -216,29 +216,27 @@ class ExplorerPage:
         self.tabs.on_change("active", lambda _a, _o, _n: self.refresh())
         return self.tabs
 
+    def _spot_figure(self, column_name: str, title: str, x_label: str, y_label: str, spot, color: str,
+                     legend_at: str):
+        """One sweet-spot curve of the baseline (dashed) and the current design, with its sweet spot."""
+        fig = figure(height=260, width=640, title=title, x_axis_label=x_label, y_axis_label=y_label,
+                     name=f"{column_name}_figure")
+        fig.line("axis", column_name, source=self.base_others, color=BASELINE, line_dash="dashed", line_width=2,
+                 legend_label="baseline")
+        fig.line("axis", column_name, source=self.others, color=color, line_width=2, legend_label="current")
+        fig.scatter("axis", "y", source=spot, size=11, marker="diamond", color=color,
+                    legend_label=f"{column_name} sweet spot")
+        fig.legend.location = legend_at
+        fig.legend.background_fill_alpha = 0.6
+        return fig
+
     def _other_figures(self, v: Views):
         """The shock (peak hand force) and power (rebound speed) curves with their sweet spots."""
-        shock = figure(height=260, width=640, title="Shock: peak hand force |c x3'| over the window",
-                       x_axis_label=v.axis_label, y_axis_label="peak hand force [N]", name="shock_figure")
-        shock.line("axis", "shock", source=self.base_others, color=BASELINE, line_dash="dashed", line_width=2,
-                   legend_label="baseline")
-        shock.line("axis", "shock", source=self.others, color="#d62728", line_width=2, legend_label="current")
-        shock.scatter("axis", "y", source=self.shock_spot, size=11, marker="diamond", color="#d62728",
-                      legend_label="shock sweet spot")
-        shock.legend.location = "top_right"
-        shock.legend.background_fill_alpha = 0.6
-        items = [shock]
+        items = [self._spot_figure("shock", "Shock: peak hand force |c x3'| over the window", v.axis_label,
+                                   "peak hand force [N]", self.shock_spot, "#d62728", "top_right")]
         if v.power is not None:
-            power = figure(height=260, width=640, title="Power: rebound speed of the ball",
-                           x_axis_label=v.axis_label, y_axis_label="rebound speed [m/s]", name="power_figure")
-            power.line("axis", "power", source=self.base_others, color=BASELINE, line_dash="dashed", line_width=2,
-                       legend_label="baseline")
-            power.line("axis", "power", source=self.others, color="#2ca02c", line_width=2, legend_label="current")
-            power.scatter("axis", "y", source=self.power_spot, size=11, marker="diamond", color="#2ca02c",
-                          legend_label="power sweet spot")
-            power.legend.location = "bottom_right"
-            power.legend.background_fill_alpha = 0.6
-            items.append(power)
+            items.append(self._spot_figure("power", "Power: rebound speed of the ball", v.axis_label,
+                                           "rebound speed [m/s]", self.power_spot, "#2ca02c", "bottom_right"))
         else:
             items.append(Div(text="<p>The power curve (rebound speed) is shown with unilateral contact and the "
                                   "reciprocal formulation; the paper formulation's rebound speeds are not "
