@@ -1,10 +1,14 @@
 """Explorer latency, measured in the browser: from a slider change to the updated views.
 
 Starts ``racketopt explore`` on a free port, drives headless Chromium (system package) with
-Playwright, moves the k1 slider (``--knob``: another) one step at a time and measures, per move, the wall time
-from the key press until the page shows the new views (the sweet-spot line carries the
-time the server took to compute them, so a changed line means new views arrived). Prints
-the median and 90th percentile beside the server's own compute time.
+Playwright, moves the k1 slider (``--knob``: another) one step at a time with the keyboard and
+measures, per move, inside the page: from the key press to the frame painted after the last
+change of that update arrived (the server sends the sweet-spot line last, with a counter in
+it, so its change means every view has arrived; two animation frames later the page has
+painted them). The page is not polled from outside while it works: Playwright's DOM queries
+walk Bokeh's shadow roots on the page's main thread and themselves added tens of ms per move.
+Prints the median and 90th percentile beside the server's own compute time, and the part of the
+latency from the key press until that last change arrived (server and network).
 
     python benchmarks/bench_explorer.py [CONFIG] [--moves 20] [--knob k1]
 """
@@ -21,6 +25,18 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+#: In-page probe: the time of the key press, of the arrival of an update's last change (the
+#: sweet-spot line, model name ``sweet_spot``) and of the frame painted after it [ms, page clock].
+PROBE = """() => {
+  const probe = window.__probe = {key: 0, arrived: 0, painted: 0, n: 0};
+  document.addEventListener('keydown', () => {
+    probe.key = performance.now(); probe.arrived = 0; probe.painted = 0; }, true);
+  Bokeh.documents[0].on_change((event) => {
+    if (!probe.key || !event.model || event.model.name !== 'sweet_spot') return;
+    probe.arrived = performance.now(); probe.painted = 0;
+    requestAnimationFrame(() => requestAnimationFrame(() => { probe.painted = performance.now(); probe.n++; }));
+  });
+}"""
 
 
 def main() -> None:
@@ -50,32 +66,31 @@ def main() -> None:
             page.goto(f"http://127.0.0.1:{port}/")
             page.wait_for_selector("#spot", timeout=60_000)
             load = time.perf_counter() - t0
-            def state():
-                return page.locator("#spot").inner_text(), page.locator("#views-ms").inner_text()
-
+            page.evaluate(PROBE)
             handle = page.locator(f".knob-{args.knob} .noUi-handle")
             handle.focus()
-            latencies, computes = [], []
+            latencies, arrivals, computes = [], [], []
             for i in range(args.moves):
-                before = state()
-                t0 = time.perf_counter()
+                n = page.evaluate("() => window.__probe.n")
                 page.keyboard.press("ArrowLeft" if i % 2 == 0 else "ArrowRight")
-                now = before
-                while now == before and time.perf_counter() - t0 < 10:
-                    page.wait_for_timeout(2)
-                    now = state()
-                latencies.append(time.perf_counter() - t0)
-                computes.append(float(now[1]))
+                page.wait_for_function(f"() => window.__probe.n > {n} && window.__probe.painted > 0",
+                                       polling="raf", timeout=20_000)
+                probe = page.evaluate("() => window.__probe")
+                latencies.append(probe["painted"] - probe["key"])
+                arrivals.append(probe["arrived"] - probe["key"])
+                computes.append(float(page.locator("#views-ms").inner_text()))
                 page.wait_for_timeout(300)
             browser.close()
     finally:
         server.terminate()
-    ms = sorted(x * 1e3 for x in latencies)
+    ms = sorted(latencies)
     print(f"explorer of {args.config}: page loaded in {load:.2f} s")
     print(f"slider change -> updated views, {len(ms)} moves: median {statistics.median(ms):.0f} ms, "
           f"90th percentile {ms[int(0.9 * (len(ms) - 1))]:.0f} ms, max {ms[-1]:.0f} ms")
     if computes:
-        print(f"  of which the server computed the views in median {statistics.median(computes):.0f} ms")
+        print(f"  the last change arrived after median {statistics.median(arrivals):.0f} ms "
+              f"(90th percentile {sorted(arrivals)[int(0.9 * (len(arrivals) - 1))]:.0f} ms); "
+              f"the server computed the views in median {statistics.median(computes):.0f} ms")
 
 
 if __name__ == "__main__":

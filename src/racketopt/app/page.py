@@ -11,8 +11,9 @@ import threading
 from pathlib import Path
 
 import numpy as np
+from bokeh.core.templates import get_env
 from bokeh.layouts import column, row
-from bokeh.models import (Button, ColumnDataSource, CustomJS, Div, Select, Slider, Span, TabPanel, Tabs,
+from bokeh.models import (Button, ColumnDataSource, CustomJS, Div, Select, Slider, TabPanel, Tabs,
                           TapTool, TextInput)
 from bokeh.plotting import figure
 
@@ -21,6 +22,7 @@ from ..config.racket import DETERMINED
 from ..config.spec import CONTACTS, FORMULATIONS
 from ..units import fmt
 from ..config.customise import LEAD_PREFIX, TENSION, lead_positions
+from .sources import SHOCK_TAB, SPECTRUM_TAB, SPOT_TAB, shock_tab, spectrum_tab, spot_tab
 from .session import LEAD_RANGE_G, RANGES, TENSION_RANGE_LB, ExplorerSession, Views, parameter_label
 
 #: Spec-sheet knobs of a racket given by its spec sheet: (key under racket.spec, label).
@@ -28,32 +30,17 @@ SPEC_KNOBS = (("mass_g", "mass [g]"), ("balance_cm", "balance [cm from the butt]
               ("swingweight_kgcm2", "swingweight [kg cm²]"), ("ra", "RA stiffness rating [-]"),
               ("frequency_hz", "frame frequency [Hz]"))
 CURRENT, BASELINE = "#1f77b4", "#999999"
-#: The tab of the shock and power curves (its data are sent only while it is shown).
-SHOCK_TAB = 2
 TD = " style='border-bottom:1px solid #ddd;padding:2px 10px;text-align:left'"
-
-
-def _curve_data(v: Views) -> dict:
-    return {"axis": v.axis, "p": v.p, "ptp": v.peak_to_peak / 1e3}
-
-
-def _other_data(v: Views) -> dict:
-    """Shock [N] and power [m/s] curves (nan where not computed: Bokeh leaves a gap)."""
-    nan = np.full(v.p.size, np.nan)
-    return {"axis": v.axis, "shock": v.shock if v.shock is not None else nan,
-            "power": v.power if v.power is not None else nan}
-
-
-def _spot_marks(v: Views) -> dict:
-    def at(values, spot):
-        if spot is None or values is None:
-            return [], []
-        return [spot], [float(np.interp(spot, v.axis, values) if v.axis[0] < v.axis[-1]
-                              else np.interp(spot, v.axis[::-1], values[::-1]))]
-
-    sx, sy = at(v.shock, v.shock_spot)
-    px, py = at(v.power, v.power_spot)
-    return {"shock": {"axis": sx, "y": sy}, "power": {"axis": px, "y": py}}
+#: The page: the knobs on the left; the sweet-spot line, the views and actions, and the numbers
+#: on the right (each a Bokeh root, see ExplorerPage.__init__).
+PAGE_TEMPLATE = get_env().from_string("""{% extends base %}
+{% block contents %}
+<div style="display: grid; grid-template-columns: 480px auto; column-gap: 12px; align-items: start;
+            font-family: sans-serif">
+  <div>{{ embed(roots.knobs) }}</div>
+  <div>{{ embed(roots.sweet_spot) }}{{ embed(roots.views) }}{{ embed(roots.numbers) }}</div>
+</div>
+{% endblock %}""")
 
 
 def _numbers_html(rows) -> str:
@@ -75,18 +62,14 @@ class ExplorerPage:
         self.session, self.doc = session, doc
         v = session.current_views
         b = session.baseline_views
-        self.curve = ColumnDataSource(_curve_data(v), name="curve")
-        self.base_curve = ColumnDataSource(_curve_data(b))
-        self.spot = ColumnDataSource({"axis": [v.spot_on_axis], "ptp": [v.min_peak_to_peak / 1e3]})
-        self.base_spot = ColumnDataSource({"axis": [b.spot_on_axis], "ptp": [b.min_peak_to_peak / 1e3]})
-        self.alpha = ColumnDataSource({"t": v.t_ms, "alpha": v.alpha / 1e3})
-        self.spectrum = ColumnDataSource({"f": v.frequency, "a": v.amplitude / 1e3})
-        self.shapes = ColumnDataSource(self._shape_data(v))
-        self.others = ColumnDataSource(_other_data(v))
-        self.base_others = ColumnDataSource(_other_data(b))
-        marks = _spot_marks(v)
-        self.shock_spot = ColumnDataSource(marks["shock"])
-        self.power_spot = ColumnDataSource(marks["power"])
+        # one data source per tab; a hidden tab's source is filled when the tab is shown
+        self.tab_sources = [ColumnDataSource(data, name=name) for data, name in
+                            ((self._tab_data(SPOT_TAB), "spot_views"), (self._tab_data(SPECTRUM_TAB), "spectrum_views"),
+                             (self._tab_data(SHOCK_TAB), "shock_views"))]
+        self._stale: set[int] = set()
+        self.base_spot_views = ColumnDataSource(spot_tab(b, float("nan")))
+        self.base_shock_views = ColumnDataSource(shock_tab(b))
+        self._updates = 0  # refreshes sent: the spot line carries it, so every update changes that line
         # fixed sizes: a changed text then needs no new layout of the whole page
         self.sweet_text = Div(text=self._spot_text(v), name="sweet_spot", css_classes=["sweet-spot"], width=760,
                               height=24)
@@ -96,20 +79,29 @@ class ExplorerPage:
         self._pending: dict[str, object] = {}
         self._scheduled = False
         self._refreshing = False
-        self.doc.add_root(self._layout())
+        # separate roots placed by the page's template: Bokeh lays out a changed text again with
+        # everything in its root, so the texts that change on every move are roots of their own
+        # (one root for the whole page cost ~200 ms of layout per move in the browser)
+        for root in self._layout():
+            self.doc.add_root(root)
+        self.doc.template = PAGE_TEMPLATE
 
     # ------------------------------------------------------------------ layout
 
     def _spot_text(self, v: Views) -> str:
         unit = "cm from the tip" if self.session.current.racket else "m"
         return (f"<b>sweet spot: <span id='spot'>{v.spot_on_axis:.4g}</span> {unit}</b>, least first "
-                f"peak-to-peak {v.min_peak_to_peak:,.0f} rad/s² (views in <span id='views-ms'>{v.compute_ms:.1f}</span> ms)")
+                f"peak-to-peak {v.min_peak_to_peak:,.0f} rad/s² (views in <span id='views-ms'>{v.compute_ms:.1f}</span> ms)"
+                f"<span id='views-n' hidden>{self._updates}</span>")
 
-    def _shape_data(self, v: Views) -> dict:
-        data = {"rod": self.session.axis_of(self.session.current, v.rod)[0]}
-        for i in range(3):
-            data[f"m{i}"] = v.shapes[i] if i < len(v.shapes) else np.zeros_like(v.rod)
-        return data
+    def _tab_data(self, tab: int) -> dict:
+        """The columns of one tab's source for the current views."""
+        v, cfg = self.session.current_views, self.session.current
+        if tab == SPOT_TAB:
+            return spot_tab(v, float(self.session.axis_of(cfg, [v.impact_point])[0][0]))
+        if tab == SPECTRUM_TAB:
+            return spectrum_tab(v, self.session.axis_of(cfg, v.rod)[0])
+        return shock_tab(v)
 
     def _knob_value(self, name: str) -> float:
         return {**self.session.knobs(), **self.session.customisation_knobs()}[name]
@@ -170,61 +162,59 @@ class ExplorerPage:
         reset = Button(label="back to the baseline", name="reset")
         reset.on_click(self._reset)
         knobs += [reset, self.message]
-        return row(column(*knobs, width=470), column(self.sweet_text, self._figures(), self._actions(),
-                                                     self.numbers))
+        return (column(*knobs, width=470, name="knobs"), self.sweet_text,
+                column(self._figures(), self._actions(), name="views"), self.numbers)
 
     def _figures(self):
         v = self.session.current_views
         curve = figure(height=300, width=640, title="Sweet-spot curve (click to choose the impact point)",
                        x_axis_label=v.axis_label, y_axis_label="first peak-to-peak of α [10³ rad/s²]",
                        tools="tap,pan,wheel_zoom,reset", name="curve_figure")
-        curve.line("axis", "ptp", source=self.base_curve, color=BASELINE, line_dash="dashed", line_width=2,
+        spot_src, spectrum_src = self.tab_sources[SPOT_TAB], self.tab_sources[SPECTRUM_TAB]
+        curve.line("axis", "ptp", source=self.base_spot_views, color=BASELINE, line_dash="dashed", line_width=2,
                    legend_label="baseline")
-        curve.line("axis", "ptp", source=self.curve, color=CURRENT, line_width=2, legend_label="current")
-        points = curve.scatter("axis", "ptp", source=self.curve, size=6, color=CURRENT, alpha=0.25)
-        curve.scatter("axis", "ptp", source=self.base_spot, size=10, color=BASELINE, legend_label="baseline sweet spot")
-        curve.scatter("axis", "ptp", source=self.spot, size=11, marker="diamond", color="#d62728",
+        curve.line("axis", "ptp", source=spot_src, color=CURRENT, line_width=2, legend_label="current")
+        points = curve.scatter("axis", "ptp", source=spot_src, size=6, color=CURRENT, alpha=0.25)
+        curve.scatter("spot_axis", "spot_ptp", source=self.base_spot_views, size=10, color=BASELINE,
+                      legend_label="baseline sweet spot")
+        curve.scatter("spot_axis", "spot_ptp", source=spot_src, size=11, marker="diamond", color="#d62728",
                       legend_label="sweet spot")
-        self.point_line = Span(location=float(self.session.axis_of(self.session.current, [v.impact_point])[0][0]),
-                               dimension="height", line_color="#2ca02c", line_dash="dotted", line_width=2)
-        curve.add_layout(self.point_line)
+        curve.vspan(x="point", source=spot_src, line_color="#2ca02c", line_dash="dotted", line_width=2)
         curve.legend.location = "top_right"
         curve.legend.background_fill_alpha = 0.6
         if self.session.current.racket is not None:
             curve.x_range.flipped = False
         tap = curve.select_one(TapTool)
         tap.renderers = [points]
-        self.curve.selected.on_change("indices", self._tapped)
+        spot_src.selected.on_change("indices", self._tapped)
         alpha = figure(height=250, width=640, title="α(t) at the chosen impact point",
                        x_axis_label="time after impact [ms]", y_axis_label="α [10³ rad/s²]")
-        alpha.line("t", "alpha", source=self.alpha, color=CURRENT)
+        alpha.line("t", "alpha", source=spot_src, color=CURRENT)
         spec_fig = figure(height=250, width=640, title="Spectrum of α with the modes (ball on the strings)",
                           x_axis_label="frequency [Hz]", y_axis_label="amplitude [10³ rad/s²]", x_range=(0, 600))
-        spec_fig.line("f", "a", source=self.spectrum, color=CURRENT)
-        self.mode_spans = [Span(location=float(f), dimension="height", line_color="#888888", line_dash="dashed")
-                           for f in v.mode_hz[:3]]
-        for span in self.mode_spans:
-            spec_fig.add_layout(span)
+        spec_fig.line("f", "a", source=spectrum_src, color=CURRENT)
+        spec_fig.vspan(x="mode_f", source=spectrum_src, line_color="#888888", line_dash="dashed")
         shapes = figure(height=250, width=640, title="Mode shapes along the rod (displacement, normalised)",
                         x_axis_label=v.axis_label, y_axis_label="x2 + r θ [-]")
         for i, color in enumerate(("#1f77b4", "#ff7f0e", "#2ca02c")):
-            shapes.line("rod", f"m{i}", source=self.shapes, color=color, legend_label=f"mode {i + 1}")
+            shapes.line("rod", f"m{i}", source=spectrum_src, color=color, legend_label=f"mode {i + 1}")
         shapes.legend.location = "top_left"
         self.tabs = Tabs(tabs=[TabPanel(child=column(curve, alpha), title="sweet spot and α(t)"),
                                TabPanel(child=column(spec_fig, shapes), title="spectrum and modes"),
                                TabPanel(child=self._other_figures(v), title="shock and power")])
-        self.tabs.on_change("active", lambda _a, _o, _n: self.refresh())
+        self.tabs.on_change("active", lambda _a, _o, new: self._tab_shown(new))
         return self.tabs
 
-    def _spot_figure(self, column_name: str, title: str, x_label: str, y_label: str, spot, color: str,
+    def _spot_figure(self, column_name: str, title: str, x_label: str, y_label: str, color: str,
                      legend_at: str):
         """One sweet-spot curve of the baseline (dashed) and the current design, with its sweet spot."""
         fig = figure(height=260, width=640, title=title, x_axis_label=x_label, y_axis_label=y_label,
                      name=f"{column_name}_figure")
-        fig.line("axis", column_name, source=self.base_others, color=BASELINE, line_dash="dashed", line_width=2,
+        fig.line("axis", column_name, source=self.base_shock_views, color=BASELINE, line_dash="dashed", line_width=2,
                  legend_label="baseline")
-        fig.line("axis", column_name, source=self.others, color=color, line_width=2, legend_label="current")
-        fig.scatter("axis", "y", source=spot, size=11, marker="diamond", color=color,
+        source = self.tab_sources[SHOCK_TAB]
+        fig.line("axis", column_name, source=source, color=color, line_width=2, legend_label="current")
+        fig.scatter(f"{column_name}_spot", f"{column_name}_y", source=source, size=11, marker="diamond", color=color,
                     legend_label=f"{column_name} sweet spot")
         fig.legend.location = legend_at
         fig.legend.background_fill_alpha = 0.6
@@ -233,10 +223,10 @@ class ExplorerPage:
     def _other_figures(self, v: Views):
         """The shock (peak hand force) and power (rebound speed) curves with their sweet spots."""
         items = [self._spot_figure("shock", "Shock: peak hand force |c x3'| over the window", v.axis_label,
-                                   "peak hand force [N]", self.shock_spot, "#d62728", "top_right")]
+                                   "peak hand force [N]", "#d62728", "top_right")]
         if v.power is not None:
             items.append(self._spot_figure("power", "Power: rebound speed of the ball", v.axis_label,
-                                           "rebound speed [m/s]", self.power_spot, "#2ca02c", "bottom_right"))
+                                           "rebound speed [m/s]", "#2ca02c", "bottom_right"))
         else:
             items.append(Div(text="<p>The power curve (rebound speed) is shown with unilateral contact and the "
                                   "reciprocal formulation; the paper formulation's rebound speeds are not "
@@ -250,9 +240,9 @@ class ExplorerPage:
         save.on_click(self._save)
         self.save_note = Div(text="", name="save_note")
         download = Button(label="download curves (CSV)", name="download", width=200)
-        download.js_on_click(CustomJS(args={"src": self.curve}, code="""
+        download.js_on_click(CustomJS(args={"src": self.tab_sources[SPOT_TAB]}, code="""
             const d = src.data; let lines = ['axis,p_m,peak_to_peak_1e3_rad_s2'];
-            for (let i = 0; i < d.p.length; i++) lines.push(d.axis[i] + ',' + d.p[i] + ',' + d.ptp[i]);
+            for (let i = 0; i < d.p.length; i++) if (!isNaN(d.p[i])) lines.push(d.axis[i] + ',' + d.p[i] + ',' + d.ptp[i]);
             const blob = new Blob([lines.join('\\n') + '\\n'], {type: 'text/csv'});
             const a = document.createElement('a'); a.href = URL.createObjectURL(blob);
             a.download = 'sweet_spot_curves.csv'; a.click();"""))
@@ -302,51 +292,54 @@ class ExplorerPage:
 
     def _tapped(self, _attr, _old, new):
         if new:
-            ok, message = self.session.choose_point(float(self.curve.data["p"][new[0]]))
+            ok, message = self.session.choose_point(float(self.tab_sources[SPOT_TAB].data["p"][new[0]]))
             self.message.text = "" if ok else message
             self.refresh()
+
+    def _tab_shown(self, tab: int):
+        """A tab shown for the first time since the design changed gets its data."""
+        if tab in self._stale:
+            self._stale.discard(tab)
+            self.tab_sources[tab].data = self._tab_data(tab)
 
     def _reset(self):
         self.session.reset()
         self.refresh()
 
     def refresh(self):
-        """Move the session's current views into the page, as one message to the browser."""
+        """Move the session's current views into the page, as one message to the browser.
+
+        Bokeh runs the widgets' change callbacks when the hold ends, so the page's own moves of
+        the knobs (to the session's values) are ignored until then: otherwise the typed entry's
+        callback would compute the same design a second time, from its 6-digit text.
+        """
+        self._refreshing = True
         self.doc.hold("combine")
         try:
             self._refresh()
         finally:
             self.doc.unhold()
+            self._refreshing = False
 
     def _refresh(self):
         v = self.session.current_views
-        self.curve.data = _curve_data(v)
-        self.spot.data = {"axis": [v.spot_on_axis], "ptp": [v.min_peak_to_peak / 1e3]}
-        self.alpha.data = {"t": v.t_ms, "alpha": v.alpha / 1e3}
-        self.spectrum.data = {"f": v.frequency, "a": v.amplitude / 1e3}
-        self.shapes.data = self._shape_data(v)
-        if self.tabs.active == SHOCK_TAB:  # hidden figures get their data when their tab is shown
-            self.others.data = _other_data(v)
-            marks = _spot_marks(v)
-            self.shock_spot.data, self.power_spot.data = marks["shock"], marks["power"]
-        for span, f in zip(self.mode_spans, v.mode_hz[:3]):
-            span.location = float(f)
-        self.point_line.location = float(self.session.axis_of(self.session.current, [v.impact_point])[0][0])
-        self.sweet_text.text = self._spot_text(v)
+        active = self.tabs.active
+        self.tab_sources[active].data = self._tab_data(active)
+        self._stale = {tab for tab in range(len(self.tab_sources)) if tab != active}
         self.numbers.text = _numbers_html(self.session.number_rows())
         knobs = {**self.session.knobs(), **self.session.customisation_knobs()}
-        self._refreshing = True
-        try:
-            for name, (slider, entry, _note) in self.knob_widgets.items():
-                value, text = knobs[name], f"{knobs[name]:.6g}"
-                if value < slider.start or value > slider.end:  # only what changed goes to the browser
-                    slider.start, slider.end = min(slider.start, value), max(slider.end, value)
-                if slider.value != value:
-                    slider.value = value
-                if entry.value != text:
-                    entry.value = text
-        finally:
-            self._refreshing = False
+        for name, (slider, entry, _note) in self.knob_widgets.items():
+            value, text = knobs[name], f"{knobs[name]:.6g}"
+            if value < slider.start or value > slider.end:  # only what changed goes to the browser
+                slider.start, slider.end = min(slider.start, value), max(slider.end, value)
+            if slider.value != value:
+                slider.value = value
+            if entry.value != text:
+                entry.value = text
+        # last: the browser applies the changes in order, so a new sweet-spot line means every
+        # view of this update has arrived (the benchmark and the browser tests wait for it)
+        self._updates += 1
+        self.sweet_text.text = self._spot_text(v)
 
     def _save(self):
         try:

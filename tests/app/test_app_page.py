@@ -1,0 +1,74 @@
+"""The explorer's page without a browser: one computation per move, one data source per tab."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("bokeh")
+from bokeh.document import Document  # noqa: E402
+
+from racketopt.app import ExplorerSession  # noqa: E402
+from racketopt.app.page import ExplorerPage  # noqa: E402
+from racketopt.app.sources import SHOCK_TAB, SPECTRUM_TAB, SPOT_TAB, padded  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture()
+def page():
+    session = ExplorerSession.from_path(ROOT / "configs" / "paper_baseline.yaml")
+    calls = []
+    views = session.views
+
+    def counted(cfg):
+        calls.append(cfg)
+        return views(cfg)
+
+    session.views = counted
+    page = ExplorerPage(session, Document())
+    page.calls = calls
+    return page
+
+
+def _move(page, name: str, value: float):
+    """What a slider release does: the browser's value_throttled arrives, Bokeh's next tick updates."""
+    slider = page.knob_widgets[name][0]
+    slider.value = value
+    slider.set_from_json("value_throttled", value)  # as the server applies the browser's patch
+    assert page._scheduled  # the update waits for the next tick
+    page._apply_pending()
+
+
+def test_a_slider_move_computes_the_views_once(page):
+    k1 = page.session.current.params.k1
+    _move(page, "k1", k1 * 1.02)
+    # the page moves the typed entry to the new value; that must not compute the design again
+    assert len(page.calls) == 1 and not page._scheduled and not page._pending
+    assert page.session.current.params.k1 == k1 * 1.02  # the slider's value, not the entry's 6-digit text
+    assert page.knob_widgets["k1"][1].value == f"{k1 * 1.02:.6g}"
+
+
+def test_only_the_shown_tab_gets_new_data_and_a_hidden_one_gets_it_when_shown(page):
+    before = {tab: dict(source.data) for tab, source in enumerate(page.tab_sources)}
+    _move(page, "k2", page.session.current.params.k2 * 0.9)
+    spot = page.tab_sources[SPOT_TAB].data
+    v = page.session.current_views
+    assert np.array_equal(spot["ptp"][:v.p.size], v.peak_to_peak / 1e3)
+    assert spot["spot_axis"][0] == v.spot_on_axis and np.isnan(spot["spot_axis"][1:]).all()
+    for tab in (SPECTRUM_TAB, SHOCK_TAB):  # hidden: unchanged until shown
+        assert np.array_equal(page.tab_sources[tab].data["axis" if tab == SHOCK_TAB else "f"],
+                              before[tab]["axis" if tab == SHOCK_TAB else "f"], equal_nan=True)
+    page.tabs.active = SPECTRUM_TAB
+    spectrum = page.tab_sources[SPECTRUM_TAB].data
+    assert np.array_equal(spectrum["a"][:v.amplitude.size], v.amplitude / 1e3)
+    assert np.allclose(spectrum["mode_f"][:3], v.mode_hz[:3])
+
+
+def test_padded_columns_share_one_length_and_keep_their_values():
+    data = padded({"curve": np.arange(3.0), "spot": [7.0], "none": []})
+    assert {k: v.size for k, v in data.items()} == {"curve": 3, "spot": 3, "none": 3}
+    assert data["curve"].tolist() == [0.0, 1.0, 2.0] and data["spot"][0] == 7.0
+    assert np.isnan(data["spot"][1:]).all() and np.isnan(data["none"]).all()
