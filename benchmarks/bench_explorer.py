@@ -72,7 +72,7 @@ def main() -> None:
             latencies, arrivals, computes = [], [], []
             for i in range(args.moves):
                 n = page.evaluate("() => window.__probe.n")
-                page.keyboard.press("ArrowLeft" if i % 2 == 0 else "ArrowRight")
+                page.keyboard.press("ArrowRight" if i % 2 == 0 else "ArrowLeft")  # right first: lead starts at 0
                 page.wait_for_function(f"() => window.__probe.n > {n} && window.__probe.painted > 0",
                                        polling="raf", timeout=20_000)
                 probe = page.evaluate("() => window.__probe")

@@ -305,6 +305,9 @@ def main(argv=None) -> int:
     ]:
         r = timed(lambda s=settings: alpha_samples(params, ps, spec, s)[1], args.repeat)
         add(label, r, first_peak_to_peak(t, r["result"], WINDOW).value)
+    exact_settings = SimSettings(rtol=RTOL, atol=ATOL, integrator="exact")
+    r = timed(lambda: peak_to_peak_at(params, ps, spec, exact_settings), args.repeat)
+    add("racketopt peak_to_peak_at (simulation.integrator: exact)", r, r["result"])
 
     # ---- 2. scipy solve_ivp loop
     scipy_best = None

@@ -21,8 +21,9 @@ def session():
 
 def test_views_are_those_of_the_analysis_layer(session):
     v = session.current_views
-    curve = ro.curve_for_config(session.baseline)
-    assert v.sweet_spot == curve.sweet_spot and np.array_equal(v.peak_to_peak, curve.peak_to_peak)
+    curve = ro.curve_for_config(session.baseline)  # CVODES; the explorer's views are the exact solution
+    assert v.sweet_spot == pytest.approx(curve.sweet_spot, abs=1e-7)
+    assert np.allclose(v.peak_to_peak, curve.peak_to_peak, rtol=1e-6)
     assert v.axis_label.endswith("[m]") and np.array_equal(v.axis, v.p)  # no racket section: p itself
     assert v.shapes.shape == (3, v.rod.size) and np.allclose(np.abs(v.shapes).max(axis=1), 1.0)
 

@@ -238,25 +238,36 @@ def test_mapped_equals_single_point_by_point():
     np.testing.assert_array_equal(one[0], sim.alpha)
 
 
-def test_threads_give_the_same_numbers():
-    ps = np.linspace(-0.18, 0.19, 7)  # 7 points: not a multiple of 2 or 3 threads
+def test_threads_never_change_the_numbers():
+    from racketopt.simulation.integrators import STACK_POINTS, _chunks
+
+    ps = np.linspace(-0.18, 0.19, STACK_POINTS + 4)  # two stacks: not a multiple of 2 or 3 threads
     spec = spec_of("paper")
     results = {}
     for threads in (1, 2, 3):
         t, results[threads] = alpha_samples(PAPER, ps, spec, SimSettings(threads=threads))
-        assert results[threads].shape == (7, t.size)
+        assert results[threads].shape == (ps.size, t.size)
+    for threads in (2, 3):  # the stacks depend on the number of points only: bit for bit
+        np.testing.assert_array_equal(results[threads], results[1])
+    # each stack is the integration of its own points: [p0..p22] and [p23..p44, p44 (padding)]
+    count, size = _chunks(ps.size)
+    assert (count, size) == (2, 23)
+    _, first = alpha_samples(PAPER, ps[:size], spec, SimSettings(threads=1))
+    _, second = alpha_samples(PAPER, np.r_[ps[size:], ps[-1]], spec, SimSettings(threads=1))
+    np.testing.assert_array_equal(results[2][:size], first)
+    np.testing.assert_array_equal(results[2][size:], second[:-1])
+    # and they agree with the exact solution (stacking moves the last digits only)
     scale = ptp(ref.exact_alpha(PAPER, ps, t, "paper"))
-    for threads in (2, 3):
-        assert np.all(np.max(np.abs(results[threads] - results[1]), axis=1) < 1e-6 * scale)
-    # threads=2 integrates [p0..p3] and [p4, p5, p6, p6 (padding)] as two stacked systems:
-    # each chunk is bit-for-bit the single-threaded integration of that chunk
-    _, first = alpha_samples(PAPER, ps[:4], spec, SimSettings(threads=1))
-    _, second = alpha_samples(PAPER, np.r_[ps[4:], ps[-1]], spec, SimSettings(threads=1))
-    np.testing.assert_array_equal(results[2][:4], first)
-    np.testing.assert_array_equal(results[2][4:], second[:3])
-    # and repeatable
-    _, again = alpha_samples(PAPER, ps, spec, SimSettings(threads=2))
-    np.testing.assert_array_equal(again, results[2])
+    assert np.all(np.max(np.abs(results[1] - ref.exact_alpha(PAPER, ps, t, "paper")), axis=1) < 1e-6 * scale)
+
+
+def test_stacks_are_the_fewest_of_at_most_stack_points():
+    from racketopt.simulation.integrators import STACK_POINTS, _chunks
+
+    for n in (1, 7, STACK_POINTS, STACK_POINTS + 1, 81, 400):
+        count, size = _chunks(n)
+        assert size <= STACK_POINTS and count * size >= n > (count - 1) * size
+        assert count == -(-n // STACK_POINTS)
 
 
 # --------------------------------------------------------------------------------------

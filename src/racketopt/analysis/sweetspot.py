@@ -144,18 +144,15 @@ def refine_curve(params: Params, spec: ModelSpec, settings: SimSettings, p: np.n
     """The sweet spot and width of a sampled curve: ``values`` [rad/s^2] = first peak-to-peak at ``p`` [m].
 
     The refinement integrates again (:func:`peak_to_peak_at`, usually twice, see
-    :func:`racketopt.analysis.refinement.refine`), each call one stacked CVODES system whatever
-    ``settings.threads`` (spread over threads, its 7 to 25 points would cost more CPU and no less
-    wall time); ``values`` must come from the same ``params``, ``spec`` and ``settings`` (e.g.
+    :func:`racketopt.analysis.refinement.refine`), each call of 7 to 25 points one stacked CVODES
+    system; ``values`` must come from the same ``params``, ``spec`` and ``settings`` (e.g.
     from one integration that also gave the hand force). The minimum is the curve's least value
     near the grid's best point to :data:`~racketopt.analysis.refinement.VALUE_TOL` of itself (at a
     kink that places it to ~1e-7 m); each end of the width is interpolated inside a bracket of
     +- :data:`~racketopt.analysis.refinement.EDGE_RESOLUTION` grid spacings.
     """
-    one_stack = replace(settings, threads=1)  # a few points per call: threads would cost more than they save
-
     def f(ps):
-        return peak_to_peak_at(params, ps, spec, one_stack)
+        return peak_to_peak_at(params, ps, spec, settings)
 
     r = refine(f, p, values, level, level_factor)
     return SweetSpot(p=p, peak_to_peak=values, sweet_spot=r.p_min, min_peak_to_peak=r.value_min,

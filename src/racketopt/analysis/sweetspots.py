@@ -35,7 +35,7 @@ from ..config.racket import RacketGeometry
 from ..config.settings import SimSettings
 from ..config.spec import ModelSpec
 from ..model.equations import N_STATES, OUTPUT_NAMES, STATE_NAMES
-from ..simulation.integrators import impacts_function
+from ..simulation.integrators import run_impacts
 from ..simulation.numeric import evaluate
 from .peaks import first_peak_to_peak, release_estimates
 from .sweetspot import SweetSpot, refine_curve, sweep_points, zoom_minimum
@@ -129,8 +129,7 @@ def _window_run(params: Params, ps, spec: ModelSpec, settings: SimSettings):
     """
     ps = np.atleast_1d(np.asarray(ps, dtype=float))
     t = settings.grid(settings.window)
-    f = impacts_function(spec, float(t[-1]), t.size - 1, settings, ps.size, True)
-    alpha, _states, outputs = evaluate(f, params.as_list(), ps)
+    alpha, _states, outputs = run_impacts(params, ps, spec, settings, float(t[-1]), t.size - 1, True)
     n_out = len(OUTPUT_NAMES)
     corners = None
     if spec.contact == "unilateral":
@@ -158,8 +157,8 @@ def rebound_speeds(params: Params, ps, spec: ModelSpec, settings: SimSettings) -
     nan where the ball is still on the strings at the end of the run, or does not fly away.
     """
     ps = np.atleast_1d(np.asarray(ps, dtype=float))
-    f = impacts_function(power_spec(spec), settings.duration, POWER_INTERVALS, settings, ps.size, True)
-    _alpha, states, outputs = evaluate(f, params.as_list(), ps)
+    _alpha, states, outputs = run_impacts(params, ps, power_spec(spec), settings, settings.duration,
+                                          POWER_INTERVALS, True)
     v1 = states[STATE_NAMES.index("v1")::N_STATES, -1]
     d1 = outputs[OUTPUT_NAMES.index("delta1")::len(OUTPUT_NAMES), -1]
     speed = -v1

@@ -91,7 +91,7 @@ class ExplorerPage:
     def _spot_text(self, v: Views) -> str:
         unit = "cm from the tip" if self.session.current.racket else "m"
         return (f"<b>sweet spot: <span id='spot'>{v.spot_on_axis:.4g}</span> {unit}</b>, least first "
-                f"peak-to-peak {v.min_peak_to_peak:,.0f} rad/s² (views in <span id='views-ms'>{v.compute_ms:.1f}</span> ms)"
+                f"peak-to-peak {v.min_peak_to_peak:,.0f} rad/s² (views in <span id='views-ms'>{v.compute_ms:.1f}</span> ms, exact solution)"
                 f"<span id='views-n' hidden>{self._updates}</span>")
 
     def _tab_data(self, tab: int) -> dict:

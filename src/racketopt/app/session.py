@@ -29,6 +29,7 @@ from ..config.customise import LEAD_PREFIX, TENSION, lead_positions, params_of_d
 from ..config.derived import config_text, derived_config
 from ..config.params import PARAM_NAMES
 from ..config.racket import default_geometry, mass_properties
+from ..config.settings import SimSettings
 from ..errors import ConfigError, IntegrationError, ParameterError
 from ..io.files import write_text
 from ..simulation.impacts import simulate
@@ -279,7 +280,8 @@ class ExplorerSession:
         if cached is None or cached[0] is not cfg:
             kinds = ("shock", "power") if power_shown(cfg) else ("shock",)
             # the shock and power sweet spots at the curve's grid points: no integration beyond the curves
-            self._curve_cache = (cfg, three_sweet_spots(cfg, kinds=kinds, refine_others=False))
+            self._curve_cache = (cfg, three_sweet_spots(cfg, settings=views_settings(cfg), kinds=kinds,
+                                                        refine_others=False))
         return self._curve_cache[1]
 
     def views(self, cfg: Config) -> Views:
@@ -289,7 +291,7 @@ class ExplorerSession:
         curve = spots.vibration
         lo, hi = cfg.params.rod_range
         point = float(min(max(self.impact_point, lo), hi))
-        imp = simulate(cfg.params, point, cfg.spec, cfg.settings)
+        imp = simulate(cfg.params, point, cfg.spec, views_settings(cfg))
         sp = spectrum(imp.t, imp.alpha)
         m = modes(cfg.params, point, cfg.spec)
         rod = np.linspace(lo, hi, 41)
@@ -381,6 +383,13 @@ class ExplorerSession:
         for p, a, v, b in zip(cur.p, cur.axis, cur.peak_to_peak, base_at):
             lines.append(f"{p:.6g},{a:.6g},{v:.8g},{'' if np.isnan(b) else format(b, '.8g')}")
         return "\n".join(lines) + "\n"
+
+
+def views_settings(cfg: Config) -> SimSettings:
+    """The config's simulation settings with the exact integrator: the explorer's curves and impacts
+    are the exact solution of the (piecewise-linear) model, a few times faster than CVODES and
+    the same numbers to CVODES' tolerances."""
+    return dataclasses.replace(cfg.settings, integrator="exact")
 
 
 def power_shown(cfg: Config) -> bool:

@@ -22,7 +22,7 @@ from .robust import parse_robust, parse_robust_constraints
 from .racket_section import parse_racket
 from .customise_section import (parse_customisation_variables, parse_lead_total, parse_recipe,
                                 parse_spec_constraints)
-from .settings import METHODS, ReportSettings, SimSettings, SweepSettings
+from .settings import INTEGRATORS, METHODS, ReportSettings, SimSettings, SweepSettings
 from .spot_windows import parse_spot_windows, spot_kind
 from .spec import CONTACTS, FORMULATIONS, ModelSpec
 from . import limits
@@ -123,7 +123,7 @@ def parse_model(tree: Tree):
 
 
 def _parse_simulation(tree: Tree, params: Params):
-    keys = ("duration", "samples", "window", "rtol", "atol", "method", "max_num_steps", "threads", "p")
+    keys = ("duration", "samples", "window", "rtol", "atol", "method", "max_num_steps", "threads", "integrator", "p")
     s = section(tree, tree.data, "simulation", keys)
     d = SimSettings()
     kw = {
@@ -138,6 +138,7 @@ def _parse_simulation(tree: Tree, params: Params):
                                 integer=True, minimum=1, maximum=limits.MAX_STEPS),
         "threads": number(tree, "simulation.threads", s.get("threads", d.threads), integer=True, minimum=0,
                           maximum=limits.MAX_THREADS),
+        "integrator": choice(tree, "simulation.integrator", s.get("integrator", d.integrator), INTEGRATORS),
     }
     if kw["rtol"] >= 1:
         raise tree.error("simulation.rtol", f"must be below 1 (got {kw['rtol']})")

@@ -9,6 +9,10 @@ import numpy as np
 
 #: Linear multistep methods of CVODES.
 METHODS = ("adams", "bdf")
+#: How numeric runs (curves, impacts, verifications) are integrated: CVODES, or the exact
+#: solution of the piecewise-linear model (racketopt.simulation.exact). The optimiser's NLP,
+#: sensitivities and calibration always use CVODES (they need its derivatives).
+INTEGRATORS = ("cvodes", "exact")
 
 
 @dataclass(frozen=True)
@@ -32,6 +36,9 @@ class SimSettings:
         CVODES step limit between two output samples.
     threads : int
         Threads of the map over impact points (0 = number of cores).
+    integrator : str
+        ``"cvodes"`` (default) or ``"exact"`` for numeric runs (see :data:`INTEGRATORS`); with
+        ``"exact"`` the tolerances, method and step limit play no role there.
     """
 
     duration: float = 0.03
@@ -42,6 +49,7 @@ class SimSettings:
     method: str = "adams"
     max_num_steps: int = 100000
     threads: int = 0
+    integrator: str = "cvodes"
 
     def __post_init__(self):
         checks = [
@@ -54,6 +62,7 @@ class SimSettings:
             ("max_num_steps", isinstance(self.max_num_steps, int) and self.max_num_steps > 0,
              "must be a positive integer"),
             ("threads", isinstance(self.threads, int) and self.threads >= 0, "must be an integer >= 0"),
+            ("integrator", self.integrator in INTEGRATORS, f"must be one of {list(INTEGRATORS)}"),
         ]
         for name, ok, message in checks:
             if not ok:
@@ -79,13 +88,13 @@ class SimSettings:
         """Settings for an independent re-check: tolerances / factor, samples * refine."""
         return SimSettings(self.duration, (self.samples - 1) * refine + 1, self.window,
                            self.rtol / factor, self.atol / factor, self.method,
-                           self.max_num_steps, self.threads)
+                           self.max_num_steps, self.threads, self.integrator)
 
     def as_dict(self) -> dict:
         """Plain mapping for result files."""
         return {"duration": self.duration, "samples": self.samples, "dt": self.dt,
                 "window": self.window, "rtol": self.rtol, "atol": self.atol,
-                "method": self.method, "max_num_steps": self.max_num_steps}
+                "method": self.method, "max_num_steps": self.max_num_steps, "integrator": self.integrator}
 
 
 @dataclass(frozen=True)

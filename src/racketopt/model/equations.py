@@ -136,6 +136,32 @@ class ImpactModel:
         P = np.r_[params.as_list(), float(p)]
         return np.array(self._jac(np.zeros(N_STATES), P))
 
+    def phase_matrices(self, params: Params, p: float) -> tuple[np.ndarray, np.ndarray]:
+        """``A`` of ``dy/dt = A y`` while the ball presses on the strings (``d1 > 0``) and while it is apart.
+
+        With the unsmoothed contact laws the model is linear on each side of ``d1 = 0``: the
+        two matrices are its Jacobians at a state on either side (with linear contact they are
+        the same matrix). A smoothed law is not piecewise linear: ValueError.
+        """
+        if self.spec.smoothing > 0:
+            raise ValueError("a smoothed contact law is not piecewise linear")
+        P = np.r_[params.as_list(), float(p)]
+        pressing, apart = np.zeros(N_STATES), np.zeros(N_STATES)
+        pressing[0], apart[0] = 1.0, -1.0  # d1 = x1 = +-1 m
+        return np.array(self._jac(pressing, P)), np.array(self._jac(apart, P))
+
+    def phase_matrices_many(self, params: Params, ps) -> np.ndarray:
+        """:meth:`phase_matrices` of many impact points at once: ``(n, 2, 8, 8)``.
+
+        ``A`` is a quadratic polynomial of the impact point (``p`` enters through
+        ``d1 = x1 - x2 - p theta`` and the ball's moment arm ``p``), so three evaluations, at
+        p = -1, 0 and 1 m, give it exactly at every point.
+        """
+        ps = np.atleast_1d(np.asarray(ps, dtype=float)).ravel()
+        a_minus, a_zero, a_plus = (np.array(self.phase_matrices(params, q)) for q in (-1.0, 0.0, 1.0))
+        linear, square = (a_plus - a_minus) / 2, (a_plus + a_minus) / 2 - a_zero
+        return a_zero + ps[:, None, None, None] * linear + ps[:, None, None, None] ** 2 * square
+
 
 @lru_cache(maxsize=None)
 def get_model(spec: ModelSpec) -> ImpactModel:

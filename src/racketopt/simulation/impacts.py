@@ -16,7 +16,7 @@ from ..config.params import Params
 from ..config.settings import SimSettings
 from ..config.spec import ModelSpec
 from ..model.equations import N_PARAMS, N_STATES, OUTPUT_NAMES, STATE_NAMES, get_model
-from .integrators import impacts_function, integrator_options, state_scale
+from .integrators import integrator_options, run_impacts, state_scale
 from .numeric import evaluate
 
 
@@ -77,8 +77,7 @@ def simulate_many(params: Params, ps, spec: ModelSpec = ModelSpec(), settings: S
     if not ps:
         raise ValueError("no impact points given")
     t = settings.grid(t_end)
-    f = impacts_function(spec, float(t[-1]), t.size - 1, settings, len(ps), True)
-    _alpha, Y, O = evaluate(f, params.as_list(), ps)
+    _alpha, Y, O = run_impacts(params, ps, spec, settings, float(t[-1]), t.size - 1, True)
     n_out = len(OUTPUT_NAMES)
     impacts = []
     for j, p in enumerate(ps):

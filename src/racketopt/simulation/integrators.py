@@ -16,6 +16,7 @@ from ..config.params import Params
 from ..config.settings import SimSettings
 from ..config.spec import ModelSpec
 from ..model.equations import N_PARAMS, N_STATES, OUTPUT_NAMES, get_model
+from .exact import exact_outputs, exact_states
 from .numeric import evaluate
 
 
@@ -97,18 +98,27 @@ def _stacked_function(spec: ModelSpec, t_end: float, n_intervals: int, settings:
     return ca.Function("impacts", [theta, ps], res, ["theta", "ps"], names)
 
 
-def _chunks(n_points: int, threads: int) -> tuple[int, int]:
-    """(chunk count, chunk size) for spreading ``n_points`` over ``threads``."""
-    count = max(1, min(threads, n_points))
+#: Most impact points in one stacked CVODES system. Larger sets are split into equal stacks,
+#: whatever the number of threads, so that the numbers never depend on the machine's cores or
+#: ``simulation.threads`` (points stacked together share CVODES' steps, which moves the last
+#: digits): the 81-point curve is two stacks, an optimiser's 7 zone points one.
+STACK_POINTS = 41
+
+
+def _chunks(n_points: int) -> tuple[int, int]:
+    """(stack count, stack size) of ``n_points`` impact points: the fewest stacks of at most
+    :data:`STACK_POINTS`, as equal as the count allows (the last one padded by repeating a point)."""
+    count = max(1, -(-n_points // STACK_POINTS))
     size = -(-n_points // count)
-    count = -(-n_points // size)
     return count, size
 
 
 @lru_cache(maxsize=128)
 def impacts_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: SimSettings,
                      n_points: int, with_states: bool = False) -> ca.Function:
-    """Many impact points at once, spread over threads: one stacked CVODES system per thread.
+    """Many impact points at once: stacked CVODES systems (:func:`_chunks`), run on up to
+    ``settings.n_threads`` threads. The stacks depend on the number of points only, so the
+    threads change the wall time, never the numbers.
 
     Returns
     -------
@@ -118,7 +128,7 @@ def impacts_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: 
         in rows 7j..7j+6). Differentiable (forward sensitivities through CVODES), so the
         optimiser calls it symbolically.
     """
-    count, size = _chunks(n_points, settings.n_threads)
+    count, size = _chunks(n_points)
     f = _stacked_function(spec, t_end, n_intervals, settings, size, with_states)
     if count == 1 and size == n_points:
         return f
@@ -126,7 +136,8 @@ def impacts_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: 
     ps = ca.MX.sym("ps", 1, n_points)
     pad = count * size - n_points
     ps_padded = ca.horzcat(ps, ca.repmat(ps[:, -1], 1, pad)) if pad else ps
-    res = f.map(count, "thread", count).call([theta, ps_padded])
+    threads = min(count, settings.n_threads)
+    res = (f.map(count, "thread", threads) if threads > 1 else f.map(count, "serial")).call([theta, ps_padded])
     nT = n_intervals + 1
     offsets = list(range(0, count * nT + 1, nT))
     rows_per_point = [{"alpha": 1, "delta1": 1, "Y": N_STATES, "O": len(OUTPUT_NAMES)}[n] for n in f.name_out()]
@@ -144,6 +155,30 @@ def alpha_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: Si
     return ca.Function("alpha", [theta, ps], [f(theta, ps)[0]], ["theta", "ps"], ["alpha"])
 
 
+def run_impacts(params: Params, ps, spec: ModelSpec, settings: SimSettings, t_end: float, n_intervals: int,
+                with_states: bool = False) -> list[np.ndarray]:
+    """Numbers of many impact points on ``n_intervals + 1`` equal steps over ``[0, t_end]`` [s].
+
+    By ``settings.integrator``: CVODES (:func:`impacts_function`) or the exact solution of the
+    piecewise-linear model (:mod:`racketopt.simulation.exact`). Returns what
+    :func:`impacts_function` returns, as arrays: ``[alpha (n, nT)]``, with unilateral contact
+    also ``delta1 (n, nT)``; ``with_states``: ``[alpha, Y (8n, nT), O (7n, nT)]``.
+    """
+    ps = np.atleast_1d(np.asarray(ps, dtype=float)).ravel()
+    if settings.integrator != "exact":
+        f = impacts_function(spec, t_end, n_intervals, settings, ps.size, with_states)
+        return evaluate(f, params.as_list(), ps)
+    matrices = get_model(spec).phase_matrices_many(params, ps)
+    states = exact_states(params, ps, spec, t_end, n_intervals, matrices)  # (n, nT, 8)
+    if with_states:
+        out = exact_outputs(params, ps, spec, states, OUTPUT_NAMES, matrices)
+        return [out["alpha"], np.swapaxes(states, 1, 2).reshape(-1, states.shape[1]),
+                np.stack([out[name] for name in OUTPUT_NAMES], axis=1).reshape(-1, states.shape[1])]
+    names = ("alpha", "delta1") if spec.contact == "unilateral" else ("alpha",)
+    out = exact_outputs(params, ps, spec, states, names, matrices)
+    return [out[name] for name in names]
+
+
 def impact_samples(params: Params, ps, spec: ModelSpec = ModelSpec(), settings: SimSettings = SimSettings(),
                    t_end: float | None = None):
     """Like :func:`alpha_samples`, plus the compression d1 [m] (n, nT) with unilateral contact (else None)."""
@@ -153,8 +188,7 @@ def impact_samples(params: Params, ps, spec: ModelSpec = ModelSpec(), settings: 
     for p in ps:
         params.check_impact_point(p)
     t = settings.grid(settings.window if t_end is None else t_end)
-    f = impacts_function(spec, float(t[-1]), t.size - 1, settings, ps.size, False)
-    out = evaluate(f, params.as_list(), ps)
+    out = run_impacts(params, ps, spec, settings, float(t[-1]), t.size - 1)
     return t, out[0], (out[1] if len(out) > 1 else None)
 
 
