@@ -249,9 +249,9 @@ def test_threads_never_change_the_numbers():
         assert results[threads].shape == (ps.size, t.size)
     for threads in (2, 3):  # the stacks depend on the number of points only: bit for bit
         np.testing.assert_array_equal(results[threads], results[1])
-    # each stack is the integration of its own points: [p0..p22] and [p23..p44, p44 (padding)]
+    # each stack is the integration of its own points: two equal halves, the last point repeated
     count, size = _chunks(ps.size)
-    assert (count, size) == (2, 23)
+    assert (count, size) == (2, (ps.size + 1) // 2)
     _, first = alpha_samples(PAPER, ps[:size], spec, SimSettings(threads=1))
     _, second = alpha_samples(PAPER, np.r_[ps[size:], ps[-1]], spec, SimSettings(threads=1))
     np.testing.assert_array_equal(results[2][:size], first)

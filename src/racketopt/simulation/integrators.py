@@ -101,8 +101,11 @@ def _stacked_function(spec: ModelSpec, t_end: float, n_intervals: int, settings:
 #: Most impact points in one stacked CVODES system. Larger sets are split into equal stacks,
 #: whatever the number of threads, so that the numbers never depend on the machine's cores or
 #: ``simulation.threads`` (points stacked together share CVODES' steps, which moves the last
-#: digits): the 81-point curve is two stacks, an optimiser's 7 zone points one.
-STACK_POINTS = 41
+#: digits). One stack of 81 points (the default curve) took 50 ms on one core of the 2-core
+#: machine, two stacks of 41 on one thread 63 ms and on two threads no less wall time than the
+#: one stack: a stack costs less per point the more points it holds, so stacks are large and the
+#: threads serve larger sets (and the processes of batches and multi-starts serve the cores).
+STACK_POINTS = 81
 
 
 def _chunks(n_points: int) -> tuple[int, int]:
