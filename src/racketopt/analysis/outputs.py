@@ -17,9 +17,6 @@ from ..errors import IntegrationError
 from ..io.files import write_columns, write_json
 from ..io.record import provenance
 from ..model.equations import STATE_NAMES
-from ..plots.impact import impact_figure
-from ..plots.style import save_figure
-from ..plots.sweetspot import sweet_spot_figure, three_sweet_spots_figure
 from ..simulation.impacts import simulate
 from ..units import SUMMARY as SUMMARY_UNITS
 from .contact import impact_peak_to_peak, impact_summary
@@ -46,6 +43,8 @@ def write_simulation(cfg: Config, p: float, out) -> dict:
     dict
         The summary (as in ``summary.json``).
     """
+    from ..plots import impact_figure, save_figure  # matplotlib only when a figure is drawn
+
     out = Path(out)
     place = {} if cfg.racket is None else {f"p_{k}": v for k, v in cfg.racket.geometry.place(p).items() if k != "p_m"}
     try:
@@ -130,6 +129,9 @@ def write_sweep(cfg: Config, out) -> ThreeSweetSpots:
     ThreeSweetSpots
         The curves with their sweet spots (the vibration curve also with its width).
     """
+    from ..plots import save_figure, sweet_spot_figure  # matplotlib only when a figure is drawn
+    from ..plots.sweetspot import three_sweet_spots_figure
+
     out = Path(out)
     try:
         spots = three_sweet_spots(cfg)

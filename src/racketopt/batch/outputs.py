@@ -11,11 +11,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from ..io import provenance, write_json
-from ..plots import save_figure
-from ..plots.batch import StepChanges, StudySummary, study_summary_figure
 from ..units import PARAMETERS, STUDY_OUTPUTS
 from .factors import base_value, factor_unit
 from .results import StudyResult, Table
@@ -98,6 +95,8 @@ def plot_outputs(study: Study, table: Table) -> list[str]:
 
 def _step_changes(result: StudyResult, names: list[str]) -> dict[str, StepChanges]:
     """Centred design: each output's change at -step and +step of each factor [% of the centre case]."""
+    from ..plots.batch import StepChanges  # matplotlib only when a figure is drawn
+
     study = result.study
     by_inputs = {tuple(c.inputs[f] for f in study.factors): c for c in result.cases if c.ok}
     centre = by_inputs.get(tuple(study.cases[0].inputs[f] for f in study.factors))
@@ -121,6 +120,8 @@ def _step_changes(result: StudyResult, names: list[str]) -> dict[str, StepChange
 
 def summary_data(result: StudyResult) -> StudySummary:
     """What the summary figure of a finished (or interrupted) study shows."""
+    from ..plots.batch import StudySummary
+
     study = result.study
     table = result.table()
     names = plot_outputs(study, table)
@@ -147,13 +148,17 @@ def summary_data(result: StudyResult) -> StudySummary:
         step_changes=_step_changes(result, names) if centred else {})
 
 
-def summary_figure(result: StudyResult) -> Figure:
+def summary_figure(result: StudyResult):
     """The summary figure of a study (see :func:`racketopt.plots.batch.study_summary_figure`)."""
+    from ..plots.batch import study_summary_figure
+
     return study_summary_figure(summary_data(result))
 
 
 def write_outputs(result: StudyResult, out: Path, plot: bool = True):
     """Write ``results.csv``, ``summary.png`` (with ``plot``) and the final ``study.json`` into ``out``."""
+    from ..plots import save_figure
+
     result.to_csv(out / RESULTS_CSV)
     if plot:
         save_figure(summary_figure(result), out / SUMMARY_PNG)

@@ -21,8 +21,6 @@ from ..analysis.modal import modes
 from ..config import ConfigError, ModelSpec, SimSettings, loads as loads_config
 from ..errors import IntegrationError
 from ..io import provenance, write_columns, write_json, write_text
-from ..plots.fit import ResponsePanel, SignalPanel, fit_figure
-from ..plots.style import save_figure
 from ..simulation import simulate
 from ..units import LABELS, fmt
 from .results import FitResult
@@ -168,6 +166,8 @@ def summary_table(result: FitResult) -> str:
 
 def signal_panels(result: FitResult) -> list[SignalPanel]:
     """Each fitted signal with the spectra of the record and of the model (resampled uniformly)."""
+    from ..plots.fit import SignalPanel  # matplotlib only when a figure is drawn
+
     panels = []
     for s in result.series:
         tu = np.linspace(s["t"][0], s["t"][-1], s["t"].size)
@@ -184,6 +184,8 @@ def response_panel(result: FitResult) -> ResponsePanel:
     With frequency measurements the model is run with the ball kept on the strings (linear
     contact): the system whose natural frequencies the measurements are compared with.
     """
+    from ..plots.fit import ResponsePanel
+
     ms = result.ms
     p = ([m.p for m in ms.frequencies] + [m.p for m in ms.impacts] + [0.0])[0]
     v0 = next((m.v0 for m in ms.impacts if m.p == p), ms.impacts[0].v0 if ms.impacts else ms.params.v0)
@@ -198,6 +200,8 @@ def response_panel(result: FitResult) -> ResponsePanel:
 
 def figure(result: FitResult):
     """The ``fit.png`` figure of a fit (its data computed here)."""
+    from ..plots.fit import fit_figure
+
     ms = result.ms
     est = ", ".join(f"{row['name']} = {row['estimate']:.4g} ± {fmt(row['standard_error'], 2)} {row['unit']}"
                     for row in result.parameter_rows() if "scaling" in row)
@@ -235,6 +239,8 @@ def write_outputs(result: FitResult, out) -> list[str]:
     to ``result.warnings``. A fit without model values (status ``failed``, ``result.evaluated``
     False) writes fit.json and fit_report.md only (``fitted_config`` null: the message says why).
     """
+    from ..plots import save_figure
+
     out = Path(out)
     if not result.evaluated:
         files = ["fit.json", "fit_report.md"]

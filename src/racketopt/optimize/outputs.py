@@ -8,8 +8,6 @@ from ..analysis.specsheet import spec_sheet
 from ..config.schema import Config
 from ..io.files import write_columns, write_json, write_text
 from ..io.record import provenance
-from ..plots.style import save_figure
-from ..plots.sweetspot import sweet_spot_figure
 from ..config.customise import variable_baseline
 from ..config.design import objective_unit
 from ..config.derived import config_text, derived_config
@@ -95,6 +93,8 @@ def solve_and_write(cfg: Config, out, log=print) -> SolveResult:
 
     ``result.json`` also holds the spec sheets of baseline and optimum (:func:`design_spec_sheets`).
     """
+    from ..plots import save_figure, sweet_spot_figure  # matplotlib only when a figure is drawn
+
     out = Path(out)
     log(f"solving {cfg.name} ({cfg.design.objective.name}, {len(cfg.design.variables)} variables, "
         f"{cfg.design.solver.starts} starts)")
