@@ -37,7 +37,7 @@ PAGE_TEMPLATE = get_env().from_string("""{% extends base %}
 {% block contents %}
 <div style="display: grid; grid-template-columns: 480px auto; column-gap: 12px; align-items: start;
             font-family: sans-serif">
-  <div>{{ embed(roots.knobs) }}</div>
+  <div>{% for root in roots %}{% if "left" in root.tags %}{{ embed(root) }}{% endif %}{% endfor %}</div>
   <div>{{ embed(roots.sweet_spot) }}{{ embed(roots.views) }}{{ embed(roots.numbers) }}</div>
 </div>
 {% endblock %}""")
@@ -79,9 +79,9 @@ class ExplorerPage:
         self._pending: dict[str, object] = {}
         self._scheduled = False
         self._refreshing = False
-        # separate roots placed by the page's template: Bokeh lays out a changed text again with
-        # everything in its root, so the texts that change on every move are roots of their own
-        # (one root for the whole page cost ~200 ms of layout per move in the browser)
+        # separate roots placed by the page's template: Bokeh lays out a changed widget again with
+        # everything in its root, so every knob and the texts that change on every move are roots
+        # of their own (one root for the whole page cost ~200 ms of layout per move in the browser)
         for root in self._layout():
             self.doc.add_root(root)
         self.doc.template = PAGE_TEMPLATE
@@ -162,8 +162,9 @@ class ExplorerPage:
         reset = Button(label="back to the baseline", name="reset")
         reset.on_click(self._reset)
         knobs += [reset, self.message]
-        return (column(*knobs, width=470, name="knobs"), self.sweet_text,
-                column(self._figures(), self._actions(), name="views"), self.numbers)
+        for item in knobs:  # each knob a root of its own: a moved knob is laid out again alone
+            item.tags = [*item.tags, "left"]
+        return (*knobs, self.sweet_text, column(self._figures(), self._actions(), name="views"), self.numbers)
 
     def _figures(self):
         v = self.session.current_views
