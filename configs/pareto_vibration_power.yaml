@@ -41,7 +41,8 @@ design:
       - {mode: 1, min: 60.0}  # Hz, lowest mode at the zone centre
     rebound_speed: {min: 19.0}  # m/s, at every zone point
   solver:
-    starts: 3
+    starts: 6               # the baseline and the 5 best distinct points of the screen
+    screen: 256             # Sobol points ranked by the NLP's own functions (docs/design_problems.md)
     seed: 1
     tol: 1.0e-6
     max_iter: 150

@@ -106,6 +106,14 @@ BAD = [
                  DESIGN), "design.constraints.rebound_speed"),
     ("unknown objective name",
      BASE + edit("    name: wide_sweet_spot\n", "    name: max_fun  #<-\n", DESIGN), "design.objective.name"),
+    ("negative screen", BASE + edit("    starts: 2\n", "    starts: 2\n    screen: -1  #<-\n", DESIGN),
+     "design.solver.screen"),
+    ("fractional screen", BASE + edit("    starts: 2\n", "    starts: 2\n    screen: 2.5  #<-\n", DESIGN),
+     "design.solver.screen"),
+    ("screen beyond its size limit",
+     BASE + edit("    starts: 2\n", "    starts: 2\n    screen: 1000000  #<-\n", DESIGN), "design.solver.screen"),
+    ("screen smaller than the random starts",
+     BASE + edit("    starts: 2\n", "    starts: 6\n    screen: 3  #<-\n", DESIGN), "design.solver.screen"),
 ]
 
 
@@ -232,6 +240,9 @@ def test_design_section_parsed():
     assert d.objective.name == "wide_sweet_spot" and d.objective.zone == (0.05, 0.15)
     assert d.constraints.total_mass == pytest.approx(0.12 + 0.24)
     assert d.solver.starts == 2
+    assert d.solver.screen == 0  # no screen unless asked for
+    screened = loads(BASE + edit("    starts: 2\n", "    starts: 2\n    screen: 64\n", DESIGN), "d.yaml")
+    assert screened.design.solver.screen == 64
 
 
 def test_numbers_that_yaml_reads_as_text_are_accepted():

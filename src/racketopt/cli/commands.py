@@ -163,8 +163,8 @@ def cmd_pareto(args) -> int:
 
     cfg = _load(args.config)
     if cfg.pareto is None:
-        raise BadInput(f"{cfg.source}: pareto: the front needs a pareto section (bound, from, to, points) "
-                       "beside the design problem")
+        raise BadInput(f"{cfg.source}: pareto: the front needs a pareto section (bound, from, to, points; "
+                       "levels: a second bound for three objectives) beside the design problem")
     out = _out_dir(args, cfg.name, "pareto")
     front = pareto_and_write(cfg, out)
     return EXIT_OK if len(front.verified()) >= 2 else EXIT_SOLVER
@@ -387,8 +387,8 @@ COMMANDS: tuple[Command, ...] = (
     Command("compare", "several rackets side by side for one player's hits (needs racket sections)",
             _setup_compare, cmd_compare),
     Command("solve", "solve the config's design problem", _setup_solve, cmd_solve),
-    Command("pareto", "the trade-off front of the design's objective against one of its bounds", _setup_pareto,
-            cmd_pareto),
+    Command("pareto", "the trade-off front of the design's objective against one or two of its bounds",
+            _setup_pareto, cmd_pareto),
     Command("match", "the least lead that gives TARGET the mass, balance and swingweight of REFERENCE",
             _setup_match, cmd_match),
     Command("report", "sensitivity report of a solved design (DIR) or any design (CONFIG)", _setup_report,

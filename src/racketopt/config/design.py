@@ -147,6 +147,10 @@ class Constraints:
     robust: tuple = ()
 
 
+#: Most points of a start screen (``design.solver.screen``): about 25 ms each on the paper racket's zone.
+MAX_SCREEN = 65536
+
+
 @dataclass(frozen=True)
 class SolverSettings:
     """IPOPT and multi-start settings.
@@ -171,6 +175,9 @@ class SolverSettings:
     workers : int
         Worker processes for the starts (0 = one per core; 1 = the starts one after the other
         in this process). The result does not depend on it.
+    screen : int
+        Sobol points screened with the problem's own functions for the random starts
+        (:mod:`racketopt.optimize.screening`); 0 (default): uniform random starts.
     """
 
     starts: int = 4
@@ -181,6 +188,7 @@ class SolverSettings:
     hessian: str = "limited-memory"
     verify_refine: int = 2
     workers: int = 0
+    screen: int = 0
 
 
 @dataclass(frozen=True)

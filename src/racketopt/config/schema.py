@@ -8,12 +8,13 @@ tags), every key is checked against the schema, and every problem is reported as
 from __future__ import annotations
 
 import copy
+import importlib.util
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ..errors import ConfigError, ParameterError
-from .design import (KEEP, MEASURES, OBJECTIVES, Constraints, Design, Objective, SolverSettings, Variable,
+from .design import (KEEP, MAX_SCREEN, MEASURES, OBJECTIVES, Constraints, Design, Objective, SolverSettings, Variable,
                      bound_names)
 from .params import PARAM_NAMES, Params
 from .racket import Racket
@@ -376,12 +377,22 @@ def _parse_constraints(tree: Tree, d: dict, spec: ModelSpec, params: Params, var
 
 
 def _parse_solver(tree: Tree, d: dict) -> SolverSettings:
-    keys = ("starts", "seed", "tol", "max_iter", "samples", "hessian", "verify_refine", "workers")
+    keys = ("starts", "seed", "tol", "max_iter", "samples", "hessian", "verify_refine", "workers", "screen")
     s = section(tree, d, "design.solver", keys)
     base = SolverSettings()
+    starts = number(tree, "design.solver.starts", s.get("starts", base.starts), integer=True, minimum=1,
+                    maximum=limits.MAX_STARTS)
+    screen = number(tree, "design.solver.screen", s.get("screen", base.screen), integer=True, minimum=0,
+                    maximum=MAX_SCREEN)
+    if 0 < screen < starts - 1:
+        raise tree.error("design.solver.screen", f"screens {screen} points for {starts - 1} random starts: give at "
+                         "least design.solver.starts - 1 points (or 0 for uniform random starts)")
+    if screen and importlib.util.find_spec("scipy") is None:
+        raise tree.error("design.solver.screen", "the Sobol points of the screen need scipy (pip install scipy), "
+                         "or give 0")
     return SolverSettings(
-        starts=number(tree, "design.solver.starts", s.get("starts", base.starts), integer=True, minimum=1,
-                      maximum=limits.MAX_STARTS),
+        screen=screen,
+        starts=starts,
         seed=number(tree, "design.solver.seed", s.get("seed", base.seed), integer=True, minimum=0, maximum=2**32 - 1),
         tol=number(tree, "design.solver.tol", s.get("tol", base.tol), positive=True),
         max_iter=number(tree, "design.solver.max_iter", s.get("max_iter", base.max_iter), integer=True, minimum=1,

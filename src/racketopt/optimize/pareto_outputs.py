@@ -1,4 +1,9 @@
-"""What ``racketopt pareto`` prints and writes: front.csv, front.json, front.png, designs.png."""
+"""What ``racketopt pareto`` prints and writes: front.csv, front.json, front.png, designs.png.
+
+A front of two objectives (one swept bound) and of three (a second swept bound,
+``pareto.levels``) are written alike; the three-objective files carry the second bound, its
+verified quantity and its slopes beside the first's.
+"""
 
 from __future__ import annotations
 
@@ -8,8 +13,6 @@ import numpy as np
 
 from ..io.files import write_csv, write_json
 from ..io.record import provenance
-from ..plots.pareto import designs_figure, front_figure
-from ..plots.style import save_figure
 from ..units import unit_of
 from .pareto import Front, pareto_front
 
@@ -18,45 +21,88 @@ def _num(x):
     return None if x is None or not np.isfinite(x) else float(x)
 
 
+def _quantity_column(bound: str, quantity: str) -> str:
+    """The column of a bounded quantity: its name, or ``verified_<name>`` where the bound has the same name."""
+    return f"verified_{quantity}" if quantity == bound else quantity
+
+
 def front_rows(front: Front) -> tuple[list[str], list[list]]:
-    """Columns and rows of front.csv: the bound, both objectives, slopes, flags and every variable."""
+    """Columns and rows of front.csv: the bounds, the objectives, slopes, flags and every variable."""
     names = [v.name for v in front.cfg.design.variables]
-    columns = [front.bound, "objective", front.quantity, "slope_multiplier", "slope_finite_difference", "status",
-               "dominated", "knee", "iterations", *names, "message"]
+    qa = _quantity_column(front.bound, front.quantity)
     rows = []
+    if front.level_bound is None:
+        columns = [front.bound, "objective", qa, "slope_multiplier", "slope_finite_difference", "status",
+                   "dominated", "knee", "iterations", *names, "message"]
+        for p in front.points:
+            rows.append([p.bound, _num(p.objective), _num(p.quantity), _num(p.slope), _num(p.slope_fd), p.status,
+                         p.dominated, p.knee, p.iterations, *[p.values.get(n) for n in names], p.message])
+        return columns, rows
+    a, b = front.bound, front.level_bound
+    qb = _quantity_column(b, front.level_quantity)
+    columns = [a, b, "objective", qa, qb, f"slope_multiplier_{a}", f"slope_multiplier_{b}",
+               f"slope_finite_difference_{a}", f"slope_finite_difference_{b}", "status", "dominated", "knee",
+               "iterations", *names, "message"]
     for p in front.points:
-        rows.append([p.bound, _num(p.objective), _num(p.quantity), _num(p.slope), _num(p.slope_fd), p.status,
-                     p.dominated, p.knee, p.iterations, *[p.values.get(n) for n in names], p.message])
+        rows.append([p.bound, p.level, _num(p.objective), _num(p.quantity), _num(p.level_quantity), _num(p.slope),
+                     _num(p.level_slope), _num(p.slope_fd), _num(p.level_slope_fd), p.status, p.dominated, p.knee,
+                     p.iterations, *[p.values.get(n) for n in names], p.message])
     return columns, rows
+
+
+METHOD = ("epsilon-constraint on the design problem's bound, warm-started from the neighbour, each point verified as "
+          "solve verifies; slope = -multiplier of the bound (envelope theorem)")
+METHOD_GRID = ("epsilon-constraint on a grid of two bounds of the design problem: per level of the second bound, "
+               "chains of warm starts along the first from its two ends, each chain's first point warm-started from "
+               "the neighbouring level's; every point verified as solve verifies; slopes = -multipliers of the two "
+               "bounds (envelope theorem); dominance in the three objectives, each in its own sense; knee = the "
+               "verified non-dominated point nearest the utopia point, every objective scaled to [0, 1]")
 
 
 def front_dict(front: Front) -> dict:
     """front.json (without provenance)."""
     columns, rows = front_rows(front)
-    return {"bound": front.bound, "quantity": front.quantity, "better": front.better,
-            "objective_unit": front.objective_unit, "quantity_unit": front.quantity_unit,
-            "baseline": {"objective": front.baseline_objective, front.quantity: front.baseline_quantity},
-            "points": [dict(zip(columns, row)) for row in rows],
-            "knee": next((dict(zip(columns, row)) for row, p in zip(rows, front.points) if p.knee), None),
-            "wall_time_s": front.wall_time_s,
-            "method": "epsilon-constraint on the design problem's bound, warm-started from the neighbour, "
-                      "each point verified as solve verifies; slope = -multiplier of the bound (envelope theorem)",
-            "notes": front.notes}
+    out = {"bound": front.bound, "quantity": front.quantity, "better": front.better,
+           "objective_unit": front.objective_unit, "quantity_unit": front.quantity_unit,
+           "baseline": {"objective": front.baseline_objective, front.quantity: front.baseline_quantity}}
+    if front.level_bound is not None:
+        s = front.cfg.pareto
+        out.update({"level_bound": front.level_bound, "level_quantity": front.level_quantity,
+                    "level_better": front.level_better, "level_quantity_unit": front.level_quantity_unit,
+                    "grid": {front.bound: list(s.values), front.level_bound: list(s.level_values)}})
+        out["baseline"][front.level_quantity] = front.baseline_level_quantity
+    out.update({"points": [dict(zip(columns, row)) for row in rows],
+                "knee": next((dict(zip(columns, row)) for row, p in zip(rows, front.points) if p.knee), None),
+                "wall_time_s": front.wall_time_s, "method": METHOD if front.level_bound is None else METHOD_GRID,
+                "notes": front.notes})
+    return out
 
 
 def summary_lines(front: Front) -> list[str]:
     """The table the command prints."""
-    lines = [f"front of {front.cfg.name}: objective ({front.objective_unit}) against {front.quantity} "
-             f"({front.quantity_unit}), {front.bound} swept", "",
-             f"{front.bound:>20}{'objective':>14}{front.quantity:>16}{'slope':>12}{'  status'}"]
+    three = front.level_bound is not None
+    against = f"{front.quantity} ({front.quantity_unit})"
+    if three:
+        against += f" and {front.level_quantity} ({front.level_quantity_unit})"
+    swept = f"{front.bound} x {front.level_bound}" if three else front.bound
+    lines = [f"front of {front.cfg.name}: objective ({front.objective_unit}) against {against}, {swept} swept", ""]
+    head = f"{front.bound:>20}" + (f" {front.level_bound:>18}" if three else "") + f" {'objective':>13}"
+    head += f" {front.quantity:>15}" + (f" {front.level_quantity:>15} {'slope A':>12} {'slope B':>12}" if three
+                                         else f" {'slope':>11}")
+    lines.append(head + "  status")
     for p in front.points:
-        flag = " dominated" if p.dominated else ""
-        flag += " KNEE" if p.knee else ""
-        lines.append(f"{p.bound:>20.5g}{_text(p.objective):>14}{_text(p.quantity):>16}{_text(p.slope):>12}"
-                     f"  {p.status}{flag}")
+        flag = (" dominated" if p.dominated else "") + (" KNEE" if p.knee else "")
+        row = f"{p.bound:>20.5g}" + (f" {p.level:>18.5g}" if three else "") + f" {_text(p.objective):>13}"
+        row += f" {_text(p.quantity):>15}"
+        row += (f" {_text(p.level_quantity):>15} {_text(p.slope):>12} {_text(p.level_slope):>12}" if three
+                else f" {_text(p.slope):>11}")
+        lines.append(row + f"  {p.status}{flag}")
     good = len(front.verified())
     lines += ["", f"{good} of {len(front.points)} points verified optimal, "
                   f"{sum(p.dominated for p in front.points)} dominated; {front.wall_time_s:.1f} s"]
+    if three:
+        lines.append(f"slope A = d objective / d {front.bound}, slope B = d objective / d {front.level_bound} "
+                     "(IPOPT's multipliers)")
     return lines
 
 
@@ -64,19 +110,14 @@ def _text(x) -> str:
     return "-" if x is None else f"{x:.6g}"
 
 
-def pareto_and_write(cfg, out, log=print) -> Front:
-    """Compute the front of ``cfg`` and write front.csv, front.json, front.png and designs.png to ``out``."""
-    out = Path(out)
-    log(f"front of {cfg.name}: {cfg.pareto.bound} from {cfg.pareto.values[0]:g} to {cfg.pareto.values[-1]:g} "
-        f"({len(cfg.pareto.values)} points)")
-    front = pareto_front(cfg, log=log)
-    columns, rows = front_rows(front)
-    write_csv(out / "front.csv", columns, rows)
-    write_json(out / "front.json", {**front_dict(front), "provenance": provenance(cfg)})
-    pts = front.points
-    nan = float("nan")
-    quantity = [nan if p.quantity is None else p.quantity for p in pts]
-    objective = [nan if p.objective is None else p.objective for p in pts]
+def _per(unit: str, per: str) -> str:
+    """``unit per per`` (just ``unit`` when ``per`` has none)."""
+    return f"{unit} per {per}" if per else unit
+
+
+def _labels(front: Front) -> dict:
+    """Axis labels and units of the figures."""
+    cfg = front.cfg
     in_krad = front.objective_unit == "rad/s^2"
     q_unit = front.quantity_unit
     labels = {"quantity": f"verified {front.quantity.replace('_', ' ')} [{q_unit}]",
@@ -85,16 +126,75 @@ def pareto_and_write(cfg, out, log=print) -> Front:
               "title": f"{cfg.name}: trade-off front", "objective_in_krad": in_krad,
               "bound": f"{front.bound.replace('_', ' ')} [{q_unit}]",
               "slope_unit": f"[10³ rad/s² per {q_unit}]" if in_krad else ""}
-    slopes = ([p.bound for p in pts], [nan if p.slope is None else p.slope for p in pts],
-              [nan if p.slope_fd is None else p.slope_fd for p in pts])
-    save_figure(front_figure(quantity, objective, [p.status for p in pts], [p.dominated for p in pts],
-                             [p.knee for p in pts], (front.baseline_quantity, front.baseline_objective), labels,
-                             slopes), out / "front.png")
+    if front.level_bound is not None:
+        b_unit = front.level_quantity_unit
+        f_unit = "10³ rad/s²" if in_krad else front.objective_unit
+        side = "≥" if front.level_better == "max" else "≤"
+        labels.update({"level": f"{front.level_quantity.replace('_', ' ')} {side}", "level_unit": b_unit,
+                       "level_axis": f"{front.level_bound.replace('_', ' ')} [{b_unit}]",
+                       "level_quantity": f"{front.level_quantity.replace('_', ' ')}".strip(),
+                       "slope_a": f"d(objective)/d({front.bound}) [{_per(f_unit, q_unit)}]",
+                       "slope_b": f"d(objective)/d({front.level_bound}) [{_per(f_unit, b_unit)}]",
+                       "slope_a_title": f"Price of the {front.bound.replace('_', ' ')} bound",
+                       "slope_b_title": f"Price of the {front.level_bound.replace('_', ' ')} bound",
+                       "title": f"{cfg.name}: front of three objectives"})
+    return labels
+
+
+def _figures(front: Front, out: Path) -> None:
+    from ..plots.pareto import designs_figure, front_figure  # matplotlib only when a figure is drawn
+    from ..plots.pareto_grid import grid_designs_figure, grid_front_figure
+    from ..plots.style import save_figure
+
+    cfg, pts, nan = front.cfg, front.points, float("nan")
+    quantity = [nan if p.quantity is None else p.quantity for p in pts]
+    objective = [nan if p.objective is None else p.objective for p in pts]
+    labels = _labels(front)
     designs = {f"{v.name} [{unit_of(v.name)}]": ([p.values.get(v.name, nan) for p in pts], v.lower, v.upper)
                for v in cfg.design.variables}
-    save_figure(designs_figure(quantity, designs, [p.status for p in pts], f"{cfg.name}: the designs along the front",
-                               labels["quantity"]), out / "designs.png")
+    status = [p.status for p in pts]
+
+    def num(x):
+        return nan if x is None else x
+
+    if front.level_bound is None:
+        slopes = ([p.bound for p in pts], [num(p.slope) for p in pts], [num(p.slope_fd) for p in pts])
+        save_figure(front_figure(quantity, objective, status, [p.dominated for p in pts], [p.knee for p in pts],
+                                 (front.baseline_quantity, front.baseline_objective), labels, slopes),
+                    out / "front.png")
+        save_figure(designs_figure(quantity, designs, status, f"{cfg.name}: the designs along the front",
+                                   labels["quantity"]), out / "designs.png")
+        return
+    level = [p.level for p in pts]
+    slopes = ([p.bound for p in pts], [num(p.slope) for p in pts], [num(p.slope_fd) for p in pts],
+              [num(p.level_slope) for p in pts], [num(p.level_slope_fd) for p in pts])
+    baseline = (front.baseline_quantity, front.baseline_objective, front.baseline_level_quantity)
+    save_figure(grid_front_figure(quantity, objective, level, status, [p.dominated for p in pts],
+                                  [p.knee for p in pts], baseline, labels, slopes), out / "front.png")
+    save_figure(grid_designs_figure(quantity, level, designs, status, f"{cfg.name}: the designs along the front",
+                                    labels), out / "designs.png")
+
+
+def write_front(front: Front, out, log=print) -> None:
+    """Write front.csv, front.json (with provenance), front.png and designs.png of a computed front to ``out``."""
+    out = Path(out)
+    columns, rows = front_rows(front)
+    write_csv(out / "front.csv", columns, rows)
+    write_json(out / "front.json", {**front_dict(front), "provenance": provenance(front.cfg)})
+    _figures(front, out)
     for line in summary_lines(front):
         log(line)
     log(f"wrote {out}/front.csv, front.json, front.png, designs.png")
+
+
+def pareto_and_write(cfg, out, log=print) -> Front:
+    """Compute the front of ``cfg`` and write front.csv, front.json, front.png and designs.png to ``out``."""
+    s = cfg.pareto
+    text = f"{s.bound} from {s.values[0]:g} to {s.values[-1]:g} ({len(s.values)} points)"
+    if s.level_bound is not None:
+        text += (f" at {len(s.level_values)} levels of {s.level_bound} from {s.level_values[0]:g} to "
+                 f"{s.level_values[-1]:g}")
+    log(f"front of {cfg.name}: {text}")
+    front = pareto_front(cfg, log=log)
+    write_front(front, out, log)
     return front

@@ -23,6 +23,7 @@ from ..simulation.numeric import evaluate
 from .multistart import random_starts
 from .nlp import DesignNLP, baseline_scale, build_problem
 from .robust import measured_points
+from .screening import screen_starts
 from .verification import Verified, verify
 from .workers import run_calls, worker_count, worker_pool
 
@@ -135,14 +136,44 @@ def _verify_or_none(cfg: Config, params: Params, level=None, values=None) -> tup
         return None, str(exc)
 
 
-def starting_points(cfg: Config) -> np.ndarray:
-    """Seeded, reproducible starts in scaled variables: the baseline (or given starts) first."""
+def starting_points(cfg: Config, problem: DesignNLP | None = None, p_values=None, log=None) -> np.ndarray:
+    """Seeded, reproducible starts in scaled variables: the baseline (or given starts) first.
+
+    The others are uniform random draws (:func:`racketopt.optimize.multistart.random_starts`),
+    or with ``design.solver.screen: N`` the best distinct of N screened Sobol points
+    (:func:`racketopt.optimize.screening.screen_starts`).
+
+    Parameters
+    ----------
+    cfg : Config
+    problem : DesignNLP, optional
+        The built problem to screen with (built from ``cfg`` when a screen needs one).
+    p_values : array_like, optional
+        NLP parameters to screen at (default the problem's, the config's bounds): a front's
+        chain can pass those of the point it needs the starts at (its swept bound's value).
+    log : callable, optional
+        Receives one line about the screen.
+
+    Returns
+    -------
+    ndarray
+        ``(design.solver.starts, number of variables)``.
+    """
     d = cfg.design
     first = []
     for v in d.variables:
         value = v.start if v.start is not None else min(max(variable_baseline(cfg, v.name), v.lower), v.upper)
         first.append((value - v.lower) / (v.upper - v.lower))
-    return random_starts(first, d.solver.starts, d.solver.seed)
+    if d.solver.screen == 0 or d.solver.starts == 1:
+        return random_starts(first, d.solver.starts, d.solver.seed)
+    if problem is None:
+        problem = build_problem(cfg, baseline_scale(cfg))
+    screen = screen_starts(problem, d.solver.starts - 1, d.solver.screen, d.solver.seed, p_values, d.solver.tol)
+    if log is not None:
+        log(f"  screened {d.solver.screen} Sobol points in {screen.seconds:.1f} s ({screen.n_feasible} feasible"
+            f"{', moved onto the equality constraints' if screen.projected else ''}): starts from ranks "
+            + ", ".join(str(int(np.flatnonzero(screen.order == j)[0]) + 1) for j in screen.picks))
+    return np.vstack([np.asarray(first, dtype=float), screen.starts])
 
 
 def start_slacks(problem: DesignNLP, z0, p_values) -> np.ndarray:
@@ -267,7 +298,8 @@ def solve(cfg: Config, log=print) -> SolveResult:
     except (IntegrationError, SolveError) as exc:
         return SolveResult("failed", f"the baseline design cannot be simulated: {exc}", cfg, cfg.params,
                            cfg.params, None, None, [], time.perf_counter() - t0, 0, float("nan"))
-    starts = starting_points(cfg)
+    screening = cfg.design.solver.screen > 0 and cfg.design.solver.starts > 1
+    starts = starting_points(cfg, build_problem(cfg, scale) if screening else None, log=log)
     problem, runs, (baseline_verified, baseline_failure) = _run_starts(cfg, scale, starts, log)
     outcomes: list[StartOutcome] = []
     best = None

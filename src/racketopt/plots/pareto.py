@@ -12,6 +12,51 @@ from matplotlib.figure import Figure
 from .style import KRAD, new_figure
 
 
+def _far(value: float, shown: np.ndarray) -> tuple[int, float, float]:
+    """Where ``value`` lies beside the values ``shown``: -1 far below, 1 far above, 0 near (more than 1.5
+    spans away is far); and their least value and span."""
+    low, top = float(shown.min()), float(shown.max())
+    span = max(top - low, 0.05 * abs(top), 1e-300)
+    side = 1 if value > top + 1.5 * span else -1 if value < low - 1.5 * span else 0
+    return side, low, span
+
+
+def draw_baseline(ax, q_base: float, f_base: float, f, note: str = "", q=None) -> None:
+    """The baseline design on a front's axes: a diamond, or, when it lies far from the front (so that the
+    front keeps the axes), a marker at the edge with its values.
+
+    ``f`` and ``q``: the objectives and quantities drawn (axis units; ``q`` None: the baseline's
+    quantity is always shown where it is); ``note``: more about the baseline for its legend entry.
+    A baseline far below the front on the objective's axis is drawn where it is.
+    """
+    fs = np.asarray(f, dtype=float)
+    fs = fs[np.isfinite(fs)]
+    qs = np.asarray([] if q is None else q, dtype=float)
+    qs = qs[np.isfinite(qs)]
+    y_side, y_low, y_span = _far(f_base, fs) if fs.size else (0, 0.0, 1.0)
+    x_side, x_low, x_span = _far(q_base, qs) if qs.size else (0, 0.0, 1.0)
+    y_side = max(y_side, 0)
+    more = f"; {note}" if note else ""
+    if not x_side and not y_side:
+        ax.plot([q_base], [f_base], "D", color="0.3", ms=8, label="baseline design" + (f" ({note})" if note else ""))
+        return
+    x, y = q_base, f_base
+    if y_side:
+        ax.set_ylim(y_low - 0.15 * y_span, y_low + 1.45 * y_span)
+        y = y_low + 1.38 * y_span
+    if x_side:
+        x_top = x_low + x_span
+        ax.set_xlim(*((x_low - 0.15 * x_span, x_top + 0.45 * x_span) if x_side > 0 else
+                      (x_low - 0.45 * x_span, x_top + 0.15 * x_span)))
+        x = x_top + 0.38 * x_span if x_side > 0 else x_low - 0.38 * x_span
+    marker = ">" if x_side > 0 else "<" if x_side < 0 else "^"
+    where = f"{f_base:.4g}" if not x_side else f"({q_base:.4g}, {f_base:.4g})"
+    ax.plot([x], [y], marker, color="0.3", ms=9, label=f"baseline design (off the axes at {where}{more})"
+            if x_side else f"baseline design (off the axis: {where}{more})")
+    ax.annotate(f"baseline {where}", (x, y), textcoords="offset points", xytext=(-10, -12) if x_side > 0 else (8, -4),
+                fontsize=8, color="0.3", ha="right" if x_side > 0 else "left")
+
+
 def front_figure(quantity, objective, status, dominated, knee, baseline, labels: dict, slopes=None) -> Figure:
     """The front: objective against the bounded quantity, with the baseline, the knee and flagged points.
 
@@ -51,21 +96,7 @@ def front_figure(quantity, objective, status, dominated, knee, baseline, labels:
     if k.size:
         ax.plot(q[k], f[k], "*", color="C3", ms=16, zorder=5, label="knee")
     if baseline is not None and all(v is not None for v in baseline):
-        fb = baseline[1] * (KRAD if labels.get("objective_in_krad") else 1.0)
-        shown = f[np.isfinite(f)]
-        top = float(shown.max()) if shown.size else fb
-        low = float(shown.min()) if shown.size else fb
-        if shown.size and fb > top + 1.5 * max(top - low, 0.05 * abs(top)):
-            # far above the front: drawn at the top edge with its value, so the front keeps the axis
-            span = max(top - low, 0.05 * abs(top))
-            ax.set_ylim(low - 0.15 * span, top + 0.45 * span)
-            edge = top + 0.38 * span
-            ax.plot([baseline[0]], [edge], "^", color="0.3", ms=9,
-                    label=f"baseline design (off the axis: {fb:.4g})")
-            ax.annotate(f"baseline {fb:.4g}", (baseline[0], edge), textcoords="offset points", xytext=(8, -4),
-                        fontsize=8, color="0.3")
-        else:
-            ax.plot([baseline[0]], [fb], "D", color="0.3", ms=8, label="baseline design")
+        draw_baseline(ax, baseline[0], baseline[1] * (KRAD if labels.get("objective_in_krad") else 1.0), f, q=q)
     ax.set_xlabel(labels["quantity"])
     ax.set_ylabel(labels["objective"])
     ax.set_title(labels.get("title", "Trade-off front"))

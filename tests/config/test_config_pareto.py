@@ -1,0 +1,122 @@
+"""The ``pareto`` section: the flat form, the second swept bound (``levels``) and their one-line errors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from racketopt.cli import main
+from racketopt.config import ConfigError, load, loads
+from racketopt.config.pareto_section import MAX_FRONT_POINTS
+
+ROOT = Path(__file__).resolve().parents[2]
+
+HEAD = """\
+name: front_config
+model: {formulation: paper, contact: unilateral}
+design:
+  variables: {k2: [1.5e+5, 2.6e+5], m3: [0.19, 0.28]}
+  objective: {name: min_peak, p: 0.1}
+  constraints:
+    frequencies:
+      - {mode: 1, min: 40.0, max: 90.0}
+    rebound_speed: {min: 18.0}
+    hand_force: {max: 205.0}
+"""
+PARETO = """\
+pareto:
+  bound: rebound_speed_min
+  from: 17.8
+  to: 18.4
+  points: 4
+  levels:
+    bound: hand_force_max
+    from: 210
+    to: 196
+    points: 3
+"""
+#: The line of each key of PARETO in HEAD + PARETO.
+LINE = {key: HEAD.count("\n") + i + 1 for i, key in enumerate(
+    ("pareto", "bound", "from", "to", "points", "levels", "levels.bound", "levels.from", "levels.to",
+     "levels.points"))}
+
+
+def _edited(old: str, new: str) -> str:
+    assert old in PARETO
+    return HEAD + PARETO.replace(old, new, 1)
+
+
+def test_the_flat_form_is_a_front_of_two_objectives():
+    s = loads(HEAD + "\n".join(PARETO.splitlines()[:5]) + "\n").pareto
+    assert (s.bound, s.level_bound, s.level_values) == ("rebound_speed_min", None, ())
+    assert s.values == pytest.approx((17.8, 18.0, 18.2, 18.4))
+    assert s.bounds == ("rebound_speed_min",) and s.size == 4
+    assert load(ROOT / "configs" / "pareto_vibration_power.yaml").pareto.level_bound is None
+
+
+def test_levels_add_a_second_swept_bound():
+    s = loads(HEAD + PARETO).pareto
+    assert s.bounds == ("rebound_speed_min", "hand_force_max") and s.level_values == pytest.approx((210, 203, 196))
+    assert s.size == 12
+
+
+L = LINE
+BAD = {  # the edits of PARETO, the key and line of the error, its words
+    "the same bound twice": ([("bound: hand_force_max", "bound: rebound_speed_min")], "levels.bound",
+                             L["levels.bound"], "must differ from pareto.bound (both rebound_speed_min)"),
+    "the same quantity from both sides": (
+        [("bound: rebound_speed_min", "bound: frequency_mode_1_min"), ("from: 17.8", "from: 50"),
+         ("to: 18.4", "to: 60"), ("bound: hand_force_max", "bound: frequency_mode_1_max"), ("from: 210", "from: 80"),
+         ("to: 196", "to: 70")],
+        "levels.bound", L["levels.bound"], "must bound another quantity than pareto.bound"),
+    "a bound the problem has not": ([("bound: hand_force_max", "bound: e_apparent_min")], "levels.bound",
+                                    L["levels.bound"], "must be a bound of the design problem"),
+    "a grid too large": ([("points: 4", "points: 101")], "levels.points", L["levels.points"],
+                         f"101 x 3 = 303 points must be at most {MAX_FRONT_POINTS}"),
+    "one level": ([("points: 3", "points: 1")], "levels.points", L["levels.points"], "must be at least 2"),
+    "from is to": ([("to: 196", "to: 210")], "levels.to", L["levels.to"], "must differ from pareto.levels.from"),
+    "no bound": ([("    bound: hand_force_max\n", "")], "levels", L["levels"], "needs bound"),
+    "an unknown key": ([("    points: 3\n", "    points: 3\n    step: 2\n")], "levels.step", L["levels.points"] + 1,
+                       "unknown key"),
+    "not a mapping": ([("  levels:\n    bound: hand_force_max\n    from: 210\n    to: 196\n    points: 3\n",
+                        "  levels: [hand_force_max, 210, 196]\n")], "levels", L["levels"], "must be a mapping"),
+}
+
+
+@pytest.mark.parametrize("name", BAD)
+def test_a_bad_levels_entry_is_one_line_with_file_line_and_key(name):
+    edits, key, line, words = BAD[name]
+    text = HEAD + PARETO
+    for old, new in edits:
+        assert old in text
+        text = text.replace(old, new, 1)
+    with pytest.raises(ConfigError) as info:
+        loads(text, source="front.yaml")
+    message = str(info.value)
+    assert len(message.splitlines()) == 1 and words in message, message
+    assert message.startswith(f"front.yaml:{line}: pareto.{key}: "), message
+
+
+def test_the_command_refuses_a_bad_levels_entry_at_once(tmp_path, capsys):
+    path = tmp_path / "front.yaml"
+    path.write_text(_edited("bound: hand_force_max", "bound: rebound_speed_min"))
+    out = tmp_path / "out"
+    assert main(["pareto", str(path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and f"{path}:{LINE['levels.bound']}: pareto.levels.bound: must differ" in err
+    assert not out.exists()
+
+
+def test_the_shipped_front_of_three_objectives_is_the_two_objective_configs_problem_with_a_hand_force_cap():
+    two = yaml.safe_load((ROOT / "configs" / "pareto_vibration_power.yaml").read_text())
+    three = yaml.safe_load((ROOT / "configs" / "pareto_vibration_power_shock.yaml").read_text())
+    for key in ("model", "simulation"):
+        assert three[key] == two[key]
+    for key in ("variables", "objective"):
+        assert three["design"][key] == two["design"][key]
+    c2, c3 = two["design"]["constraints"], three["design"]["constraints"]
+    assert set(c3) == set(c2) | {"hand_force"} and all(c3[k] == c2[k] for k in ("total_mass", "frequencies"))
+    s = load(ROOT / "configs" / "pareto_vibration_power_shock.yaml").pareto
+    assert set(s.bounds) == {"rebound_speed_min", "hand_force_max"} and s.size <= 20
