@@ -12,7 +12,9 @@ from hypothesis import settings
 
 #: Hypothesis profiles of the fuzz suite: "ci" (default, bounded) and "long" (by hand:
 #: HYPOTHESIS_PROFILE=long python -m pytest -q tests/hostile -k fuzz).
-settings.register_profile("ci", max_examples=25, deadline=None, print_blob=True)
+# the default profile is derandomized: the same examples on every run, so that CI is repeatable
+# (HYPOTHESIS_PROFILE=long explores with fresh random examples)
+settings.register_profile("ci", max_examples=25, deadline=None, print_blob=True, derandomize=True)
 settings.register_profile("long", max_examples=1500, deadline=None, print_blob=True)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 

@@ -282,6 +282,8 @@ def hostile_csvs(draw) -> bytes:
     lines = CSV_TEXT.splitlines()
     header = next(i for i, line in enumerate(lines) if line.startswith("time,"))
     for _ in range(draw(st.integers(0, 4))):
+        if len(lines) <= header + 1:  # an earlier "delete" left no data rows to edit
+            break
         kind = draw(st.sampled_from(["cell", "time", "delete", "duplicate", "header", "column", "swap", "long"]))
         row = draw(st.integers(header + 1, len(lines) - 1))
         t, _, y = lines[row].partition(",")

@@ -67,18 +67,19 @@ def test_the_model_is_homogeneous_in_the_ball_speed():
     """The shortcut of the NLP: every quantity at speed v is v / v0 times the one at v0 (exact contact)."""
     cfg = loads((ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml").read_text(), "pd.yaml")
     p = np.array([-0.08, -0.02, 0.05])
-    settings = SimSettings(duration=0.02, samples=4001, window=0.005)
-    for quantity in ("vibration", "shock", "rebound_speed"):
-        from racketopt.config.robust import Robust
+    from racketopt.config.robust import Robust
 
-        robust = Robust(quantity)
+    class Nodes:
+        speeds = np.array([20.0, 30.0])
 
-        class Nodes:
-            speeds = np.array([20.0, 30.0])
-
-        Nodes.p = p
-        values = verified_values(cfg.params, Nodes, robust, cfg.spec, settings)
-        assert values[1] == pytest.approx(values[0] * 30.0 / 20.0, rel=2e-5), quantity
+    Nodes.p = p
+    # the exact solution shows the property to rounding; CVODES to its error at the release corner
+    # (the rebound speed comes from one output step across the whole run: ~2e-5 measured)
+    for integrator, rel in (("exact", 1e-9), ("cvodes", 5e-5)):
+        settings = SimSettings(duration=0.02, samples=4001, window=0.005, integrator=integrator)
+        for quantity in ("vibration", "shock", "rebound_speed"):
+            values = verified_values(cfg.params, Nodes, Robust(quantity), cfg.spec, settings)
+            assert values[1] == pytest.approx(values[0] * 30.0 / 20.0, rel=rel), (integrator, quantity)
 
 
 def test_the_nlp_objective_is_the_verified_one_and_its_gradient_the_finite_differences():
