@@ -10,7 +10,7 @@ integrations (about 25 and 7 points) besides its own.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 

@@ -36,7 +36,6 @@ from ..config.settings import SimSettings
 from ..config.spec import ModelSpec
 from ..model.equations import N_STATES, OUTPUT_NAMES, STATE_NAMES
 from ..simulation.integrators import run_impacts
-from ..simulation.numeric import evaluate
 from .peaks import first_peak_to_peak, release_estimates
 from .sweetspot import SweetSpot, refine_curve, sweep_points, zoom_minimum
 

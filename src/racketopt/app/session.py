@@ -387,8 +387,9 @@ class ExplorerSession:
 
 def views_settings(cfg: Config) -> SimSettings:
     """The config's simulation settings with the exact integrator: the explorer's curves and impacts
-    are the exact solution of the (piecewise-linear) model, a few times faster than CVODES and
-    the same numbers to CVODES' tolerances."""
+    are the exact solution of the (piecewise-linear) model, the same numbers as CVODES' to its
+    tolerances; it halved the explorer's compute per move here (an 81-point curve alone: 26 ms
+    against CVODES' 33 ms, benchmarks/bench_sweep.py)."""
     return dataclasses.replace(cfg.settings, integrator="exact")
 
 

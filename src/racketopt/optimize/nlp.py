@@ -163,7 +163,7 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None) -> Des
     compare = plan.points[:plan.n_place]
     robust_cons = [(r, lo, hi, robust_nodes(cfg, robust=r)) for r, lo, hi in d.constraints.robust]
     first_robust_row = points.size + plan.points.size
-    all_points = np.r_[points, plan.points, *[n.p for *_b, n in robust_cons]]
+    all_points = np.concatenate([points, plan.points, *[n.p for *_b, n in robust_cons]])  # Python 3.10: no * in []
     spot_kinds = plan.kinds() - {"vibration"}
     robust = o.robust if o.name == "robust" else None
     need_states = d.constraints.rebound_speed_min is not None or d.constraints.e_apparent_min is not None \
