@@ -11,7 +11,9 @@ pytest.importorskip("bokeh")
 from bokeh.document import Document  # noqa: E402
 
 from racketopt.app import ExplorerSession  # noqa: E402
-from racketopt.app.page import ExplorerPage  # noqa: E402
+from bokeh.models import Range1d  # noqa: E402
+
+from racketopt.app.page import RANGE_FILL, ExplorerPage, steady_range  # noqa: E402
 from racketopt.app.sources import SHOCK_TAB, SPECTRUM_TAB, SPOT_TAB, padded  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -72,3 +74,25 @@ def test_padded_columns_share_one_length_and_keep_their_values():
     assert {k: v.size for k, v in data.items()} == {"curve": 3, "spot": 3, "none": 3}
     assert data["curve"].tolist() == [0.0, 1.0, 2.0] and data["spot"][0] == 7.0
     assert np.isnan(data["spot"][1:]).all() and np.isnan(data["none"]).all()
+
+
+def test_a_steady_range_moves_only_when_the_data_leave_it_or_shrink_in_it():
+    r = Range1d()
+    steady_range(r, [1.0, 3.0], [np.nan, 2.0])
+    assert (r.start, r.end) == pytest.approx((0.9, 3.1))  # the data with a 5 % margin; nan ignored
+    steady_range(r, [1.2, 2.9])  # inside and filling most of it: the axes hold still
+    assert (r.start, r.end) == pytest.approx((0.9, 3.1))
+    steady_range(r, [1.0, 3.5])  # out at the top: fitted again
+    assert (r.start, r.end) == pytest.approx((0.875, 3.625)) and r.reset_end == r.end
+    steady_range(r, [2.0, 2.0 + RANGE_FILL * 2.75 * 0.9])  # less than RANGE_FILL of the range: shrinks
+    assert r.end - r.start < 2.0
+    steady_range(r, [np.nan])  # nothing finite: left alone
+    assert r.end - r.start < 2.0
+
+
+def test_the_curve_and_alpha_axes_cover_current_and_baseline_after_a_move(page):
+    _move(page, "k1", page.session.current.params.k1 * 0.5)
+    cur, base = page.session.current_views, page.session.baseline_views
+    for axis_range, values in ((page.steady[1][0], np.r_[cur.peak_to_peak, base.peak_to_peak] / 1e3),
+                               (page.steady[3][0], cur.alpha / 1e3), (page.steady[0][0], cur.axis)):
+        assert axis_range.start <= values.min() and values.max() <= axis_range.end

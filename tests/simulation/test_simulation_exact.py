@@ -19,8 +19,9 @@ from racketopt.config import ModelSpec, Params, SimSettings
 from racketopt.model import get_model
 from racketopt.model.equations import OUTPUT_NAMES
 from racketopt.simulation import simulate_many
-from racketopt.simulation.exact import exact_outputs, exact_states
-from racketopt.simulation.integrators import run_impacts
+from racketopt.model.equations import STATE_NAMES
+from racketopt.simulation.exact import NORM_STEP, _series, exact_outputs, exact_states, series_terms
+from racketopt.simulation.integrators import run_impacts, run_outputs
 
 PAPER = Params()
 PS = np.linspace(-0.2, 0.2, 9)
@@ -102,6 +103,37 @@ def test_run_impacts_returns_the_cvodes_layout(contact, with_states):
         x, y = x.reshape(PS.size, rows, -1)[..., 1:], y.reshape(PS.size, rows, -1)[..., 1:]
         scale = np.abs(x).max(axis=(0, 2))
         assert np.all(np.abs(x - y).max(axis=(0, 2)) <= 1e-5 * scale)  # CVODES at its default tolerances
+
+
+@pytest.mark.parametrize("contact", ["linear", "unilateral"])
+def test_run_outputs_gives_the_named_rows_of_both_integrators(contact):
+    spec = ModelSpec("paper", contact)
+    names = ("alpha", "hand_force", "delta1", "v1", "theta")
+    exact = dataclasses.replace(WINDOW, integrator="exact")
+    a = run_outputs(PAPER, PS, spec, WINDOW, float(T[-1]), T.size - 1, names)
+    b = run_outputs(PAPER, PS, spec, exact, float(T[-1]), T.size - 1, names)
+    _alpha, Y, O = run_impacts(PAPER, PS, spec, WINDOW, float(T[-1]), T.size - 1, True)
+    for name in names:  # CVODES: the rows of its full layout; exact: the same numbers to CVODES' error
+        rows = (O[OUTPUT_NAMES.index(name)::len(OUTPUT_NAMES)] if name in OUTPUT_NAMES
+                else Y[STATE_NAMES.index(name)::len(STATE_NAMES)])
+        np.testing.assert_array_equal(a[name], rows)
+        assert b[name].shape == (PS.size, T.size)
+        assert np.abs(a[name] - b[name])[:, 1:].max() <= 1e-5 * np.abs(a[name]).max()
+
+
+@pytest.mark.parametrize("norm", [1e-3, 0.043, 0.2, NORM_STEP])
+def test_the_shortened_series_reaches_rounding(norm):
+    # a matrix of 1-norm `norm` with a dense spectrum: against the series carried far (60 terms,
+    # in long double) the fewer terms series_terms chooses agree to rounding
+    rng = np.random.default_rng(3)
+    M = rng.standard_normal((8, 8))
+    M *= norm / np.abs(M).sum(axis=0).max()
+    ref, term = np.eye(8, dtype=np.longdouble), np.eye(8, dtype=np.longdouble)
+    for j in range(1, 60):
+        term = term @ M.astype(np.longdouble) / j
+        ref = ref + term
+    assert series_terms(norm) <= series_terms(NORM_STEP) < 24
+    assert np.abs(_series(M[None], norm)[0] - ref.astype(float)).max() <= 4e-16
 
 
 def test_a_config_chooses_the_exact_integrator_and_the_sweet_spot_stays(tmp_path, paper_config_path):

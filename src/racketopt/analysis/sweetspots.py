@@ -34,8 +34,7 @@ from ..config.params import Params
 from ..config.racket import RacketGeometry
 from ..config.settings import SimSettings
 from ..config.spec import ModelSpec
-from ..model.equations import N_STATES, OUTPUT_NAMES, STATE_NAMES
-from ..simulation.integrators import run_impacts
+from ..simulation.integrators import run_outputs
 from .peaks import first_peak_to_peak, release_estimates
 from .sweetspot import SweetSpot, refine_curve, sweep_points, zoom_minimum
 
@@ -128,13 +127,12 @@ def _window_run(params: Params, ps, spec: ModelSpec, settings: SimSettings):
     """
     ps = np.atleast_1d(np.asarray(ps, dtype=float))
     t = settings.grid(settings.window)
-    alpha, _states, outputs = run_impacts(params, ps, spec, settings, float(t[-1]), t.size - 1, True)
-    n_out = len(OUTPUT_NAMES)
-    corners = None
-    if spec.contact == "unilateral":
-        corners = release_estimates(t, outputs[OUTPUT_NAMES.index("delta1")::n_out, :])
-    ptp = first_peak_to_peak(t, alpha, settings.window, corners).value
-    hand = np.max(np.abs(outputs[OUTPUT_NAMES.index("hand_force")::n_out, :]), axis=1)
+    unilateral = spec.contact == "unilateral"
+    out = run_outputs(params, ps, spec, settings, float(t[-1]), t.size - 1,
+                      ("alpha", "hand_force", "delta1") if unilateral else ("alpha", "hand_force"))
+    corners = release_estimates(t, out["delta1"]) if unilateral else None
+    ptp = first_peak_to_peak(t, out["alpha"], settings.window, corners).value
+    hand = np.max(np.abs(out["hand_force"]), axis=1)
     return ptp, hand
 
 
@@ -156,11 +154,9 @@ def rebound_speeds(params: Params, ps, spec: ModelSpec, settings: SimSettings) -
     nan where the ball is still on the strings at the end of the run, or does not fly away.
     """
     ps = np.atleast_1d(np.asarray(ps, dtype=float))
-    _alpha, states, outputs = run_impacts(params, ps, power_spec(spec), settings, settings.duration,
-                                          POWER_INTERVALS, True)
-    v1 = states[STATE_NAMES.index("v1")::N_STATES, -1]
-    d1 = outputs[OUTPUT_NAMES.index("delta1")::len(OUTPUT_NAMES), -1]
-    speed = -v1
+    out = run_outputs(params, ps, power_spec(spec), settings, settings.duration, POWER_INTERVALS, ("v1", "delta1"))
+    d1 = out["delta1"][:, -1]
+    speed = -out["v1"][:, -1]
     return np.where((d1 < 0) & (speed > 0), speed, np.nan)
 
 

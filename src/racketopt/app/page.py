@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 from bokeh.core.templates import get_env
 from bokeh.layouts import column, row
-from bokeh.models import (Button, ColumnDataSource, CustomJS, Div, Select, Slider, TabPanel, Tabs,
+from bokeh.models import (Button, ColumnDataSource, CustomJS, Div, Range1d, Select, Slider, TabPanel, Tabs,
                           TapTool, TextInput)
 from bokeh.plotting import figure
 
@@ -31,6 +31,9 @@ SPEC_KNOBS = (("mass_g", "mass [g]"), ("balance_cm", "balance [cm from the butt]
               ("frequency_hz", "frame frequency [Hz]"))
 CURRENT, BASELINE = "#1f77b4", "#999999"
 TD = " style='border-bottom:1px solid #ddd;padding:2px 10px;text-align:left'"
+#: Margin around the data of a steady axis range, and the least share of the range the data may
+#: fill before the range shrinks to it [-] (see :func:`steady_range`).
+RANGE_MARGIN, RANGE_FILL = 0.05, 0.5
 #: The page: the knobs on the left; the sweet-spot line, the views and actions, and the numbers
 #: on the right (each a Bokeh root, see ExplorerPage.__init__).
 PAGE_TEMPLATE = get_env().from_string("""{% extends base %}
@@ -41,6 +44,26 @@ PAGE_TEMPLATE = get_env().from_string("""{% extends base %}
   <div>{{ embed(roots.sweet_spot) }}{{ embed(roots.views) }}{{ embed(roots.numbers) }}</div>
 </div>
 {% endblock %}""")
+
+
+def steady_range(axis_range: Range1d, *columns) -> None:
+    """Fit an axis range to the finite values of ``columns``, moving it only when it must.
+
+    The range is set to the data with a margin when the data leave it or fill less than
+    :data:`RANGE_FILL` of it; otherwise it stays. So the axes hold still while a knob moves
+    (the curve moves against them) and the browser neither measures new tick labels nor lays
+    the figure out again on every move (an auto-ranging axis cost ~10-20 ms per move there).
+    """
+    values = np.concatenate([np.asarray(c, dtype=float).ravel() for c in columns])
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return
+    lo, hi = float(values.min()), float(values.max())
+    pad = RANGE_MARGIN * (hi - lo) if hi > lo else max(abs(hi), 1.0) * RANGE_MARGIN
+    start, end = axis_range.start, axis_range.end
+    if start is None or end is None or lo < start or hi > end or (hi - lo) < RANGE_FILL * (end - start):
+        axis_range.start, axis_range.end = lo - pad, hi + pad
+        axis_range.reset_start, axis_range.reset_end = lo - pad, hi + pad  # the reset tool comes back here
 
 
 def _numbers_html(rows) -> str:
@@ -170,7 +193,8 @@ class ExplorerPage:
         v = self.session.current_views
         curve = figure(height=300, width=640, title="Sweet-spot curve (click to choose the impact point)",
                        x_axis_label=v.axis_label, y_axis_label="first peak-to-peak of α [10³ rad/s²]",
-                       tools="tap,pan,wheel_zoom,reset", name="curve_figure")
+                       tools="tap,pan,wheel_zoom,reset", name="curve_figure", x_range=Range1d(),
+                       y_range=Range1d())
         spot_src, spectrum_src = self.tab_sources[SPOT_TAB], self.tab_sources[SPECTRUM_TAB]
         curve.line("axis", "ptp", source=self.base_spot_views, color=BASELINE, line_dash="dashed", line_width=2,
                    legend_label="baseline")
@@ -183,13 +207,15 @@ class ExplorerPage:
         curve.vspan(x="point", source=spot_src, line_color="#2ca02c", line_dash="dotted", line_width=2)
         curve.legend.location = "top_right"
         curve.legend.background_fill_alpha = 0.6
-        if self.session.current.racket is not None:
-            curve.x_range.flipped = False
         tap = curve.select_one(TapTool)
         tap.renderers = [points]
         spot_src.selected.on_change("indices", self._tapped)
         alpha = figure(height=250, width=640, title="α(t) at the chosen impact point",
-                       x_axis_label="time after impact [ms]", y_axis_label="α [10³ rad/s²]")
+                       x_axis_label="time after impact [ms]", y_axis_label="α [10³ rad/s²]", x_range=Range1d(),
+                       y_range=Range1d())
+        self.steady = [(curve.x_range, ("axis",), ("axis",)), (curve.y_range, ("ptp",), ("ptp",)),
+                       (alpha.x_range, ("t",), ()), (alpha.y_range, ("alpha",), ())]
+        self._fit_ranges()
         alpha.line("t", "alpha", source=spot_src, color=CURRENT)
         spec_fig = figure(height=250, width=640, title="Spectrum of α with the modes (ball on the strings)",
                           x_axis_label="frequency [Hz]", y_axis_label="amplitude [10³ rad/s²]", x_range=(0, 600))
@@ -297,11 +323,19 @@ class ExplorerPage:
             self.message.text = "" if ok else message
             self.refresh()
 
+    def _fit_ranges(self):
+        """The steady ranges of the sweet-spot tab, over the current and the baseline data."""
+        current, base = self.tab_sources[SPOT_TAB].data, self.base_spot_views.data
+        for axis_range, names, base_names in self.steady:
+            steady_range(axis_range, *(current[n] for n in names), *(base[n] for n in base_names))
+
     def _tab_shown(self, tab: int):
         """A tab shown for the first time since the design changed gets its data."""
         if tab in self._stale:
             self._stale.discard(tab)
             self.tab_sources[tab].data = self._tab_data(tab)
+            if tab == SPOT_TAB:
+                self._fit_ranges()
 
     def _reset(self):
         self.session.reset()
@@ -326,6 +360,8 @@ class ExplorerPage:
         v = self.session.current_views
         active = self.tabs.active
         self.tab_sources[active].data = self._tab_data(active)
+        if active == SPOT_TAB:
+            self._fit_ranges()
         self._stale = {tab for tab in range(len(self.tab_sources)) if tab != active}
         self.numbers.text = _numbers_html(self.session.number_rows())
         knobs = {**self.session.knobs(), **self.session.customisation_knobs()}

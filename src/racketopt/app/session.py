@@ -38,7 +38,7 @@ from ..units import DESCRIPTIONS, PARAMETERS
 #: Highest frequency of the spectrum view [Hz] (the model's modes lie below it).
 SPECTRUM_MAX_HZ = 600.0
 #: Most samples of the alpha(t) view (every k-th sample beyond it: the line looks the same).
-ALPHA_SAMPLES = 1500
+ALPHA_SAMPLES = 600
 
 #: Slider ranges of the model parameters [their SI unit]: wide enough for real frames and the paper's racket.
 RANGES: dict[str, tuple[float, float]] = {

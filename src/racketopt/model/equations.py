@@ -30,6 +30,8 @@ OUTPUT_NAMES: tuple[str, ...] = (
     "alpha", "alpha_dot", "alpha_ddot", "contact_force", "hand_force", "delta1", "energy")
 N_STATES = len(STATE_NAMES)
 N_PARAMS = len(PARAM_NAMES)
+#: Parameter sets whose phase-matrix polynomials an :class:`ImpactModel` keeps.
+PHASE_CACHE_SIZE = 8
 
 
 
@@ -158,9 +160,20 @@ class ImpactModel:
         p = -1, 0 and 1 m, give it exactly at every point.
         """
         ps = np.atleast_1d(np.asarray(ps, dtype=float)).ravel()
-        a_minus, a_zero, a_plus = (np.array(self.phase_matrices(params, q)) for q in (-1.0, 0.0, 1.0))
-        linear, square = (a_plus - a_minus) / 2, (a_plus + a_minus) / 2 - a_zero
+        a_zero, linear, square = self._phase_polynomial(params)
         return a_zero + ps[:, None, None, None] * linear + ps[:, None, None, None] ** 2 * square
+
+    def _phase_polynomial(self, params: Params) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Coefficients of ``A(p) = A0 + p A1 + p^2 A2`` of both phases, kept for the last few
+        parameter sets (a curve, its refinement and an impact of one design share them)."""
+        key = tuple(params.as_list())
+        cache = self.__dict__.setdefault("_phase_cache", {})
+        if key not in cache:
+            a_minus, a_zero, a_plus = (np.array(self.phase_matrices(params, q)) for q in (-1.0, 0.0, 1.0))
+            if len(cache) >= PHASE_CACHE_SIZE:
+                cache.pop(next(iter(cache)))
+            cache[key] = (a_zero, (a_plus - a_minus) / 2, (a_plus + a_minus) / 2 - a_zero)
+        return cache[key]
 
 
 @lru_cache(maxsize=None)

@@ -13,7 +13,8 @@ starts from the next sample.
 The exponentials are Taylor series of the balanced matrix ``D^-1 A D h`` (velocities divided by
 a frequency ``w = sqrt(max |A_vq|)``, so that positions and velocities weigh alike) on steps
 short enough that its 1-norm is at most :data:`NORM_STEP`; the series then reaches rounding in
-:data:`TERMS` terms. Output steps longer than that are split into equal sub-steps. The outputs
+the few terms its remainder bound asks for (:func:`series_terms`: 15 at that norm, 8 on the
+paper's 10 us steps). Output steps longer than that are split into equal sub-steps. The outputs
 (alpha and its derivatives, forces, d1, energy) follow from the states as the model defines
 them (:class:`racketopt.model.ImpactModel`); the tests compare all of them with CVODES.
 
@@ -35,17 +36,29 @@ from ..model.equations import N_STATES, OUTPUT_NAMES, get_model
 
 #: Largest 1-norm of the balanced step matrix ``D^-1 A D h`` [-].
 NORM_STEP = 0.5
-#: Terms of the Taylor series of a step (0.5^24 / 24! ~ 1e-31).
+#: Most terms of the Taylor series of a step (the crossings' series use all of them; 0.5^24 / 24! ~ 1e-31).
 TERMS = 24
 #: Most contact changes (ball leaving or touching again) in one run.
 MAX_SWITCHES = 50
 
 
-def _series(M: np.ndarray) -> np.ndarray:
-    """``expm(M)`` of stacked matrices with ``||M|| <= NORM_STEP`` (Horner's form of the series)."""
+def series_terms(norm: float) -> int:
+    """Terms of the Taylor series of ``expm(M)`` for ``||M||_1 <= norm <= NORM_STEP``: the fewest
+    ``k`` whose remainder bound ``norm^(k+1) / (k+1)! * e^norm`` is below 1e-17 (at most :data:`TERMS`)."""
+    k, term = 1, norm
+    while k < TERMS and term * norm / (k + 1) * math.exp(norm) > 1e-17:
+        k += 1
+        term *= norm / k
+    return k
+
+
+def _series(M: np.ndarray, norm: float = NORM_STEP) -> np.ndarray:
+    """``expm(M)`` of stacked matrices with ``||M||_1 <= norm <= NORM_STEP`` (Horner's form of the
+    series, :func:`series_terms` terms)."""
+    terms = series_terms(norm)
     eye = np.broadcast_to(np.eye(M.shape[-1]), M.shape)
-    E = eye + M / TERMS
-    for j in range(TERMS - 1, 0, -1):
+    E = eye + M / terms
+    for j in range(terms - 1, 0, -1):
         E = eye + (M @ E) / j
     return E
 
@@ -57,7 +70,7 @@ def _fill(E: np.ndarray, z0: np.ndarray, n: int) -> np.ndarray:
     filled, P = 1, E
     while filled < n:
         k = min(filled, n - filled)
-        Z[:, filled:filled + k] = Z[:, :k] @ np.swapaxes(P, 1, 2)
+        np.matmul(Z[:, :k], np.swapaxes(P, 1, 2), out=Z[:, filled:filled + k])
         filled += k
         P = P @ P
     return Z
@@ -143,7 +156,10 @@ def exact_states(params: Params, ps, spec: ModelSpec, t_end: float, n_intervals:
     h_out = t_end / n_intervals
     sub = max(1, math.ceil(h_out * norm / NORM_STEP))
     h, n = h_out / sub, n_intervals * sub + 1
-    E = _series(At * h)  # (m, 2, 8, 8)
+    if switching:
+        E = _series(At * h, norm * h)  # (m, 2, 8, 8)
+    else:  # one matrix: both phases share its exponential
+        E = np.repeat(_series(At[:, :1] * h, norm * h), 2, axis=1)
     Z = np.empty((ps.size, n, N_STATES))
     Z[:, 0] = 0.0
     Z[:, 0, 4] = params.v0 / w
@@ -154,8 +170,8 @@ def exact_states(params: Params, ps, spec: ModelSpec, t_end: float, n_intervals:
     while active.size:
         length = n - start[active]  # samples left of each active point
         seg = _fill(E[active, phase[active]], Z[active, start[active]], int(length.max()))
-        if not switching:
-            Z[active] = seg
+        if not switching:  # one phase: the filled run is the answer
+            Z = seg
             break
         d1 = seg[:, 1:, 0] - seg[:, 1:, 1] - ps[active, None] * seg[:, 1:, 2]
         cross = np.where(phase[active, None] == 0, d1 <= 0, d1 > 0)
@@ -180,9 +196,10 @@ def exact_states(params: Params, ps, spec: ModelSpec, t_end: float, n_intervals:
         rest = At[crossing, phase[crossing]] * (h * (1 - u))[:, None, None]
         Z[crossing, start[crossing]] = _apply_series(rest, z_cross).sum(axis=1)
         active = crossing[start[crossing] < n - 1]
+    Z = Z[:, ::sub] * d[:, None, :]
     if not np.isfinite(Z).all():
         raise IntegrationError("the exact solution overflowed (unstable parameters?)")
-    return (Z * d[:, None, :])[:, ::sub]
+    return Z
 
 
 def exact_outputs(params: Params, ps, spec: ModelSpec, states: np.ndarray, names=OUTPUT_NAMES,
@@ -194,14 +211,16 @@ def exact_outputs(params: Params, ps, spec: ModelSpec, states: np.ndarray, names
     ps = np.atleast_1d(np.asarray(ps, dtype=float)).ravel()
     A = get_model(spec).phase_matrices_many(params, ps) if matrices is None else matrices  # (m, 2, 8, 8)
     m1, m2, m3, inertia, k1, k2, k3, c, l1, l2, _v0 = params.as_list()
-    Y = np.swapaxes(states, 1, 2)  # (m, 8, nT)
-    x1, x2, th, x3, v1, v2, om, v3 = np.moveaxis(Y, 1, 0)
+    x1, x2, th, x3, v1, v2, om, v3 = np.moveaxis(states, 2, 0)  # each (m, nT)
     d1 = x1 - x2 - ps[:, None] * th
-    pressing = d1 > 0 if spec.contact == "unilateral" else np.ones_like(d1, dtype=bool)
+    one_phase = spec.contact != "unilateral"  # linear contact: both matrices are the same
+    pressing = None if one_phase else d1 > 0
 
     def by_phase(rows):  # rows (m, 2, 8) of each phase times each sample's state, by its phase: (m, nT)
-        both = rows @ Y  # (m, 2, nT)
-        return np.where(pressing, both[:, 0], both[:, 1])
+        if one_phase:
+            return (states @ rows[:, 0, :, None])[..., 0]
+        both = states @ np.swapaxes(rows, 1, 2)  # (m, nT, 2)
+        return np.where(pressing, both[..., 0], both[..., 1])
 
     alpha_rows = A[:, :, 6]  # alpha = (A y)[6]; its derivatives: rows of A^2 and A^3
     out = {}

@@ -15,7 +15,7 @@ import numpy as np
 from ..config.params import Params
 from ..config.settings import SimSettings
 from ..config.spec import ModelSpec
-from ..model.equations import N_PARAMS, N_STATES, OUTPUT_NAMES, get_model
+from ..model.equations import N_PARAMS, N_STATES, OUTPUT_NAMES, STATE_NAMES, get_model
 from .exact import exact_outputs, exact_states
 from .numeric import evaluate
 
@@ -180,6 +180,26 @@ def run_impacts(params: Params, ps, spec: ModelSpec, settings: SimSettings, t_en
     names = ("alpha", "delta1") if spec.contact == "unilateral" else ("alpha",)
     out = exact_outputs(params, ps, spec, states, names, matrices)
     return [out[name] for name in names]
+
+
+def run_outputs(params: Params, ps, spec: ModelSpec, settings: SimSettings, t_end: float, n_intervals: int,
+                names) -> dict[str, np.ndarray]:
+    """Named numbers of many impact points on ``n_intervals + 1`` equal steps over ``[0, t_end]`` [s].
+
+    ``names``: outputs of :data:`racketopt.model.OUTPUT_NAMES` and states of
+    :data:`racketopt.model.STATE_NAMES`; returns ``{name: (n_points, nT)}``. The exact solution
+    computes only what is asked (CVODES integrates the states and outputs and picks the rows).
+    """
+    ps = np.atleast_1d(np.asarray(ps, dtype=float)).ravel()
+    outputs = [n for n in names if n in OUTPUT_NAMES]
+    if settings.integrator == "exact":
+        matrices = get_model(spec).phase_matrices_many(params, ps)
+        states = exact_states(params, ps, spec, t_end, n_intervals, matrices)  # (n, nT, 8)
+        out = exact_outputs(params, ps, spec, states, outputs, matrices) if outputs else {}
+        return {n: out[n] if n in out else states[..., STATE_NAMES.index(n)] for n in names}
+    _alpha, Y, O = run_impacts(params, ps, spec, settings, t_end, n_intervals, True)
+    return {n: O[OUTPUT_NAMES.index(n)::len(OUTPUT_NAMES)] if n in OUTPUT_NAMES
+            else Y[STATE_NAMES.index(n)::N_STATES] for n in names}
 
 
 def impact_samples(params: Params, ps, spec: ModelSpec = ModelSpec(), settings: SimSettings = SimSettings(),
