@@ -81,15 +81,19 @@ def _refined_extreme(t: np.ndarray, a: np.ndarray, sign: float, corners=None):
     left, mid, right = s[..., :-2], s[..., 1:-1], s[..., 2:]
     curvature = left - 2 * mid + right  # < 0 at a strict interior maximum
     is_peak = (mid >= left) & (mid >= right) & (curvature < 0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        shift = np.where(is_peak, 0.5 * (left - right) / curvature, 0.0)  # in samples, |shift| <= 0.5
-        vertex = np.where(is_peak, mid - 0.25 * (left - right) * shift, -np.inf)
+    # the vertices of the parabolas through the peaks' samples (only there: a row has few peaks)
+    at = np.nonzero(is_peak)
+    l_pk, r_pk = left[at], right[at]
+    shift = 0.5 * (l_pk - r_pk) / curvature[at]  # in samples, |shift| <= 0.5
+    # candidate column k + 1 holds the vertex centred on sample k + 1; the end columns below
+    candidates = np.full(s.shape, -np.inf)
+    candidates[at[:-1] + (at[-1] + 1,)] = mid[at] - 0.25 * (l_pk - r_pk) * shift
+    times = np.array(np.broadcast_to(t, s.shape))
+    times[at[:-1] + (at[-1] + 1,)] += shift * dt
     # an extreme inside the first or last interval: the parabola through the three end
     # samples, its vertex kept only when it falls inside that end interval
-    first_v, first_t = _end_vertex(s[..., 0], s[..., 1], s[..., 2], t[1], dt, -1.0)
-    last_v, last_t = _end_vertex(s[..., -3], s[..., -2], s[..., -1], t[-2], dt, 1.0)
-    candidates = np.concatenate([first_v[..., None], vertex, last_v[..., None]], axis=-1)
-    times = np.concatenate([first_t[..., None], t[1:-1] + shift * dt, last_t[..., None]], axis=-1)
+    candidates[..., 0], times[..., 0] = _end_vertex(s[..., 0], s[..., 1], s[..., 2], t[1], dt, -1.0)
+    candidates[..., -1], times[..., -1] = _end_vertex(s[..., -3], s[..., -2], s[..., -1], t[-2], dt, 1.0)
     if corners is not None:
         rows = s.reshape(-1, s.shape[-1])
         cand = candidates.reshape(-1, candidates.shape[-1])

@@ -94,9 +94,11 @@ class ExplorerPage:
         self.base_shock_views = ColumnDataSource(shock_tab(b))
         self._updates = 0  # refreshes sent: the spot line carries it, so every update changes that line
         # fixed sizes: a changed text then needs no new layout of the whole page
+        # plain HTML (disable_math: BokehJS need not scan the text for TeX on every move)
         self.sweet_text = Div(text=self._spot_text(v), name="sweet_spot", css_classes=["sweet-spot"], width=760,
-                              height=24)
-        self.numbers = Div(text=_numbers_html(session.number_rows()), name="numbers", width=640, height=330)
+                              height=24, disable_math=True)
+        self.numbers = Div(text=_numbers_html(session.number_rows()), name="numbers", width=640, height=330,
+                           disable_math=True)
         self.message = Div(text="", name="message", styles={"color": "#b00020"})
         self.knob_widgets: dict[str, tuple[Slider, TextInput, Div]] = {}
         self._pending: dict[str, object] = {}

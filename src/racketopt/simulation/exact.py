@@ -156,10 +156,16 @@ def exact_states(params: Params, ps, spec: ModelSpec, t_end: float, n_intervals:
     h_out = t_end / n_intervals
     sub = max(1, math.ceil(h_out * norm / NORM_STEP))
     h, n = h_out / sub, n_intervals * sub + 1
-    if switching:
-        E = _series(At * h, norm * h)  # (m, 2, 8, 8)
-    else:  # one matrix: both phases share its exponential
-        E = np.repeat(_series(At[:, :1] * h, norm * h), 2, axis=1)
+    if not switching:  # one matrix, one phase: fill the states themselves (E_y = D E D^-1, every
+        # term of an entry of a product carries the same scale, so the rounding is the balanced one's)
+        E = _series(At[:, 0] * h, norm * h) * d[:, :, None] / d[:, None, :]
+        y0 = np.zeros((ps.size, N_STATES))
+        y0[:, 4] = params.v0
+        Y = _fill(E, y0, n)[:, ::sub]
+        if not np.isfinite(Y).all():
+            raise IntegrationError("the exact solution overflowed (unstable parameters?)")
+        return Y
+    E = _series(At * h, norm * h)  # (m, 2, 8, 8)
     Z = np.empty((ps.size, n, N_STATES))
     Z[:, 0] = 0.0
     Z[:, 0, 4] = params.v0 / w
@@ -170,9 +176,6 @@ def exact_states(params: Params, ps, spec: ModelSpec, t_end: float, n_intervals:
     while active.size:
         length = n - start[active]  # samples left of each active point
         seg = _fill(E[active, phase[active]], Z[active, start[active]], int(length.max()))
-        if not switching:  # one phase: the filled run is the answer
-            Z = seg
-            break
         d1 = seg[:, 1:, 0] - seg[:, 1:, 1] - ps[active, None] * seg[:, 1:, 2]
         cross = np.where(phase[active, None] == 0, d1 <= 0, d1 > 0)
         cross &= np.arange(1, seg.shape[1]) < length[:, None]  # only a point's own samples
