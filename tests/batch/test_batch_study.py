@@ -25,6 +25,26 @@ def test_make_study_in_code_matches_file(tmp_path):
 
 
 
+def test_the_shipped_sweetspot_map_uses_the_exact_solution_and_agrees_with_cvodes():
+    from racketopt.batch.worker import run_case
+
+    study = batch.load_study(ROOT / "configs" / "studies" / "sweetspot_map.yaml")
+    picks = [study.cases[0], study.cases[len(study.cases) // 2], study.cases[-1]]  # two corners and the middle
+    for case in picks:
+        exact = run_case(study.task(case))
+        task = study.task(case)
+        task["changes"] = {**task["changes"], "simulation.integrator": "cvodes"}
+        cvodes = run_case(task)
+        assert exact["status"] == cvodes["status"] == "ok"
+        a, b = exact["outputs"], cvodes["outputs"]
+        assert a["sweet_spot"] == pytest.approx(b["sweet_spot"], abs=5e-7)  # [m]: CVODES' error at rtol 1e-8
+        for name in ("min_peak_to_peak", "width", "level"):
+            assert a[name] == pytest.approx(b[name], rel=5e-6, abs=5e-7)
+        assert (a["clipped_low"], a["clipped_high"]) == (b["clipped_low"], b["clipped_high"])
+    assert ro.load_config(ROOT / "configs" / "paper_baseline.yaml").settings.integrator == "cvodes"
+    assert all(c.changes["simulation.integrator"] == "exact" for c in study.cases)  # the study chooses it
+
+
 # ---------------------------------------------------------------------- bad study files
 
 BAD = {

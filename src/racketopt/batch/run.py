@@ -9,8 +9,10 @@ output folder (:mod:`.lock`) throughout: a second run on the same folder is refu
 from __future__ import annotations
 
 import concurrent.futures as cf
+import importlib
 import os
 import sys
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -142,6 +144,18 @@ def _executor(pending: list, out: Path, workers: int | None, scheduler: str | No
     return pool, f"{n} worker process{'es' if n > 1 else ''}", pool, None
 
 
+def _import_plotting() -> None:
+    """Import the summary figure's plotting layer (matplotlib: ~2 s on the 2-core machine).
+
+    Run in a thread while the cases run, so that the figure does not wait for the import at the
+    end; a failed import is left for the figure itself to report.
+    """
+    try:
+        importlib.import_module("..plots.batch", __package__)
+    except Exception:  # noqa: BLE001 - reported where the figure is drawn
+        pass
+
+
 def run_study(study: Study, out: str | Path | None = None, *, workers: int | None = None,
               executor: cf.Executor | None = None, scheduler: str | None = None, resume: bool = False,
               progress: bool = True, plot: bool = True, log: Callable[..., None] | None = None) -> StudyResult:
@@ -231,6 +245,8 @@ def _run_locked(study: Study, out: Path, journal: _Journal, pending: list, execu
         log(f"running {len(pending)} case{'s' if len(pending) > 1 else ''} on {where}; results in {out}/")
 
     t0 = time.perf_counter()
+    if plot and pending:  # the plotting layer loads while the cases run
+        threading.Thread(target=_import_plotting, name="import-plotting", daemon=True).start()
     failed0 = sum(1 for r in done.values() if r.get("status") != "ok")
     bar = Progress(len(study.cases), len(done), failed0, label=study.name, enabled=progress)
     ran = 0
