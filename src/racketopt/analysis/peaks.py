@@ -40,38 +40,53 @@ class PeakToPeak:
     t_min: np.ndarray
 
 
-def _parabola_max(left, mid, right, x0: float, x1: float):
-    """Largest value (and its position) of the parabola through samples at x = -1, 0, 1 on [x0, x1]."""
+def _parabola_max(left, mid, right, x0, x1):
+    """Largest value (and its position) of the parabola through samples at x = -1, 0, 1 on [x0, x1].
+
+    Elementwise over arrays of rows: the ends and, when the parabola opens downwards with its
+    vertex inside, the vertex; the first of equal values wins.
+    """
     b, c = 0.5 * (right - left), 0.5 * (left - 2 * mid + right)
-    xs = [x0, x1]
-    if c < 0 and x0 < -b / (2 * c) < x1:
-        xs.append(-b / (2 * c))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vx = -b / (2 * c)
+    inside = (c < 0) & (x0 < vx) & (vx < x1)
+    vx = np.where(inside, vx, 0.0)
+    xs = np.broadcast_arrays(np.asarray(x0, dtype=float), np.asarray(x1, dtype=float), vx)
     values = [mid + b * x + c * x * x for x in xs]
-    i = int(np.argmax(values))
-    return values[i], xs[i]
+    values[2] = np.where(inside, values[2], -np.inf)
+    i = np.argmax(np.stack(values), axis=0)
+    return np.choose(i, values), np.choose(i, xs)
 
 
-def _corner_candidates(t, s, corner: float):
-    """Candidates of one row whose alpha has a corner (the ball's release) at ``corner`` [s].
+def _corner_candidates(t, rows, corners, cand, when):
+    """Candidates of the rows whose alpha has a corner (the ball's release) at ``corners`` [s].
 
     The parabola through three samples that straddle the corner does not describe alpha
-    there, so those two vertices are replaced by the sample values, and each side gets a
-    one-sided parabola (its three nearest samples) maximised up to the corner.
-    Returns (indices to disable, extra values, extra times).
+    there, so those two vertices (columns of ``cand``, ``when``: edited in place) are replaced
+    by the sample values, and each side gets a one-sided parabola (its three nearest samples)
+    maximised up to the corner. Returns the extra candidates: values and times (rows, 2), the
+    left side's first (-inf where a side has too few samples).
     """
-    dt = t[1] - t[0]
-    kl = int(np.searchsorted(t, corner, side="right")) - 1  # last sample before the corner
+    n, dt = t.size, t[1] - t[0]
+    extra_v, extra_t = np.full((rows.shape[0], 2), -np.inf), np.zeros((rows.shape[0], 2))
+    js = np.nonzero((corners > t[0]) & (corners < t[-1]))[0]
+    if js.size == 0:
+        return extra_v, extra_t
+    c = corners[js]
+    kl = np.searchsorted(t, c, side="right") - 1  # last sample before the corner
     kr = kl + 1
-    values, times = [], []
-    if kl >= 2:
-        v, x = _parabola_max(s[kl - 2], s[kl - 1], s[kl], 1.0, 1.0 + (corner - t[kl]) / dt)
-        values.append(v)
-        times.append(t[kl - 1] + x * dt)
-    if kr + 2 < t.size:
-        v, x = _parabola_max(s[kr], s[kr + 1], s[kr + 2], -1.0 - (t[kr] - corner) / dt, -1.0)
-        values.append(v)
-        times.append(t[kr + 1] + x * dt)
-    return [k for k in (kl, kr) if 1 <= k <= t.size - 2], values, times
+    for k in (kl, kr):
+        ok = (k >= 1) & (k <= n - 2)
+        cand[js[ok], k[ok]], when[js[ok], k[ok]] = rows[js[ok], k[ok]], t[k[ok]]
+    left = kl >= 2
+    j, k = js[left], kl[left]
+    v, x = _parabola_max(rows[j, k - 2], rows[j, k - 1], rows[j, k], 1.0, 1.0 + (c[left] - t[k]) / dt)
+    extra_v[j, 0], extra_t[j, 0] = v, t[k - 1] + x * dt
+    right = kr + 2 < n
+    j, k = js[right], kr[right]
+    v, x = _parabola_max(rows[j, k], rows[j, k + 1], rows[j, k + 2], -1.0 - (t[k] - c[right]) / dt, -1.0)
+    extra_v[j, 1], extra_t[j, 1] = v, t[k + 1] + x * dt
+    return extra_v, extra_t
 
 
 def _refined_extreme(t: np.ndarray, a: np.ndarray, sign: float, corners=None):
@@ -99,14 +114,7 @@ def _refined_extreme(t: np.ndarray, a: np.ndarray, sign: float, corners=None):
         cand = candidates.reshape(-1, candidates.shape[-1])
         when_all = times.reshape(-1, times.shape[-1])
         c = np.broadcast_to(np.asarray(corners, dtype=float), s.shape[:-1]).ravel()
-        extra_v = np.full((rows.shape[0], 2), -np.inf)
-        extra_t = np.zeros((rows.shape[0], 2))
-        for j in np.nonzero((c > t[0]) & (c < t[-1]))[0]:
-            disabled, values, when = _corner_candidates(t, rows[j], float(c[j]))
-            for k in disabled:  # candidate column k holds the vertex centred on sample k
-                cand[j, k], when_all[j, k] = rows[j, k], t[k]
-            extra_v[j, : len(values)] = values
-            extra_t[j, : len(when)] = when
+        extra_v, extra_t = _corner_candidates(t, rows, c, cand, when_all)
         candidates = np.concatenate([cand, extra_v], axis=-1).reshape(s.shape[:-1] + (-1,))
         times = np.concatenate([when_all, extra_t], axis=-1).reshape(s.shape[:-1] + (-1,))
     best = np.argmax(candidates, axis=-1)
@@ -142,16 +150,16 @@ def release_estimates(t, delta1) -> np.ndarray:
     """
     t = np.asarray(t, dtype=float)
     d = np.atleast_2d(np.asarray(delta1, dtype=float))
+    pressing = d > 0
+    first_in = np.argmax(pressing, axis=1)  # first sample in contact (0 where never)
+    apart = ~pressing & (np.arange(d.shape[1]) >= first_in[:, None])
+    has = pressing.any(axis=1) & apart.any(axis=1)
+    k = np.argmax(apart, axis=1)  # first sample apart after that
+    rows = np.nonzero(has)[0]
+    k = k[rows]
     out = np.full(d.shape[0], np.nan)
-    for j, row in enumerate(d):
-        pressing = row > 0
-        if not pressing.any():
-            continue
-        first_in = int(np.argmax(pressing))
-        after = np.nonzero(~pressing[first_in:])[0]
-        if after.size:
-            k = first_in + int(after[0])
-            out[j] = t[k - 1] + (t[k] - t[k - 1]) * row[k - 1] / (row[k - 1] - row[k])
+    before, after = d[rows, k - 1], d[rows, k]
+    out[rows] = t[k - 1] + (t[k] - t[k - 1]) * before / (before - after)
     return out.reshape(np.shape(delta1)[:-1])
 
 
