@@ -306,3 +306,8 @@ def test_release_estimates_interpolate_the_first_release():
     est = release_estimates(t, d1)
     assert abs(est[0] - 0.45) < 0.02  # linear interpolation between the samples at 0.4 and 0.5
     assert np.isnan(est[1]) and np.isnan(est[2])  # never pressing / never released
+    # a second contact after the first release does not move the estimate; no samples, no release
+    twice = np.vstack([np.sin(np.pi * t / 0.45)])
+    twice[0, 0], twice[0, -2:] = 0.0, 1.0
+    assert release_estimates(t, twice)[0] == est[0]
+    assert np.isnan(release_estimates(t[:0], np.zeros((2, 0)))).all()

@@ -9,10 +9,9 @@ import pytest
 
 pytest.importorskip("bokeh")
 from bokeh.document import Document  # noqa: E402
-
-from racketopt.app import ExplorerSession  # noqa: E402
 from bokeh.models import Range1d  # noqa: E402
 
+from racketopt.app import ExplorerSession  # noqa: E402
 from racketopt.app.page import RANGE_FILL, ExplorerPage, steady_range  # noqa: E402
 from racketopt.app.sources import SHOCK_TAB, SPECTRUM_TAB, SPOT_TAB, padded  # noqa: E402
 
@@ -88,6 +87,9 @@ def test_a_steady_range_moves_only_when_the_data_leave_it_or_shrink_in_it():
     assert r.end - r.start < 2.0
     steady_range(r, [np.nan])  # nothing finite: left alone
     assert r.end - r.start < 2.0
+    fresh = Range1d()  # holds (0, 1) before its first fit: fitted even to data inside it
+    steady_range(fresh, [0.2, 0.9])
+    assert (fresh.start, fresh.end) == pytest.approx((0.165, 0.935))
 
 
 def test_the_curve_and_alpha_axes_cover_current_and_baseline_after_a_move(page):

@@ -29,7 +29,7 @@ def test_the_shipped_sweetspot_map_uses_the_exact_solution_and_agrees_with_cvode
     from racketopt.batch.worker import run_case
 
     study = batch.load_study(ROOT / "configs" / "studies" / "sweetspot_map.yaml")
-    picks = [study.cases[0], study.cases[len(study.cases) // 2], study.cases[-1]]  # two corners and the middle
+    picks = [study.cases[0], study.cases[210], study.cases[-1]]  # two corners of the grid and a cell inside
     for case in picks:
         exact = run_case(study.task(case))
         task = study.task(case)

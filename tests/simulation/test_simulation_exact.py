@@ -17,9 +17,8 @@ import pytest
 import racketopt as ro
 from racketopt.config import ModelSpec, Params, SimSettings
 from racketopt.model import get_model
-from racketopt.model.equations import OUTPUT_NAMES
+from racketopt.model.equations import OUTPUT_NAMES, STATE_NAMES
 from racketopt.simulation import simulate_many
-from racketopt.model.equations import STATE_NAMES
 from racketopt.simulation.exact import NORM_STEP, _series, exact_outputs, exact_states, series_terms
 from racketopt.simulation.integrators import run_impacts, run_outputs
 
@@ -70,8 +69,9 @@ def test_ball_losses_give_the_closed_form_restitution_on_a_racket_too_heavy_to_m
     assert -Y[0, -1, 4] / heavy.v0 == pytest.approx(0.7, rel=1e-5)
 
 
-def test_one_long_output_step_ends_where_the_fine_grid_ends():
-    spec = ModelSpec("paper", "unilateral")
+@pytest.mark.parametrize("contact", ["linear", "unilateral"])
+def test_one_long_output_step_ends_where_the_fine_grid_ends(contact):
+    spec = ModelSpec("paper", contact)  # 30 ms in one step: split into sub-steps
     coarse = exact_states(PAPER, PS, spec, 0.03, 1)
     fine = exact_states(PAPER, PS, spec, 0.03, 3000)
     scale = np.abs(fine).max(axis=(0, 1))
@@ -118,6 +118,12 @@ def test_run_outputs_gives_the_named_rows_of_both_integrators(contact):
                 else Y[STATE_NAMES.index(name)::len(STATE_NAMES)])
         np.testing.assert_array_equal(a[name], rows)
         assert b[name].shape == (PS.size, T.size)
+    one = simulate_many(PAPER, PS[3:4], spec, WINDOW, float(T[-1]))[0]  # the Impact path, CVODES
+    assert np.abs(a["alpha"][3] - one.alpha).max() <= 1e-6 * np.abs(one.alpha).max()
+    assert np.abs(a["v1"][3] - one.state("v1")).max() <= 1e-6 * np.abs(one.state("v1")).max()
+    with pytest.raises(KeyError, match="no output or state named 'alpha_dddot'"):
+        run_outputs(PAPER, PS, spec, exact, float(T[-1]), T.size - 1, ("alpha_dddot",))
+    for name in names:
         assert np.abs(a[name] - b[name])[:, 1:].max() <= 1e-5 * np.abs(a[name]).max()
 
 

@@ -150,6 +150,8 @@ def release_estimates(t, delta1) -> np.ndarray:
     """
     t = np.asarray(t, dtype=float)
     d = np.atleast_2d(np.asarray(delta1, dtype=float))
+    if d.shape[1] == 0:  # no samples: no release
+        return np.full(d.shape[0], np.nan).reshape(np.shape(delta1)[:-1])
     pressing = d > 0
     first_in = np.argmax(pressing, axis=1)  # first sample in contact (0 where never)
     apart = ~pressing & (np.arange(d.shape[1]) >= first_in[:, None])

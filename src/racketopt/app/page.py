@@ -61,7 +61,8 @@ def steady_range(axis_range: Range1d, *columns) -> None:
     lo, hi = float(values.min()), float(values.max())
     pad = RANGE_MARGIN * (hi - lo) if hi > lo else max(abs(hi), 1.0) * RANGE_MARGIN
     start, end = axis_range.start, axis_range.end
-    if start is None or end is None or lo < start or hi > end or (hi - lo) < RANGE_FILL * (end - start):
+    unfitted = axis_range.reset_start is None  # a new Range1d holds (0, 1): fit it whatever the data
+    if unfitted or lo < start or hi > end or (hi - lo) < RANGE_FILL * (end - start):
         axis_range.start, axis_range.end = lo - pad, hi + pad
         axis_range.reset_start, axis_range.reset_end = lo - pad, hi + pad  # the reset tool comes back here
 

@@ -37,7 +37,9 @@ from ..units import DESCRIPTIONS, PARAMETERS
 
 #: Highest frequency of the spectrum view [Hz] (the model's modes lie below it).
 SPECTRUM_MAX_HZ = 600.0
-#: Most samples of the alpha(t) view (every k-th sample beyond it: the line looks the same).
+#: About the samples of the alpha(t) view: every k-th of the run, k = samples // ALPHA_SAMPLES (601 of the
+#: default 3001; a 640-px figure shows the same line, and the browser has less to apply per move).
+#: The spectrum uses every sample.
 ALPHA_SAMPLES = 600
 
 #: Slider ranges of the model parameters [their SI unit]: wide enough for real frames and the paper's racket.

@@ -2,7 +2,7 @@
 
 Bokeh sends every changed data source to the browser as a message of its own, and the browser
 may paint between two messages; with one source per tab a slider move sends one table (and
-the texts). Columns of different lengths (the 81-point curve, 1500 samples of alpha(t), one
+the texts). Columns of different lengths (the 81-point curve, 600 samples of alpha(t), one
 sweet spot) share a table by padding with nan, which Bokeh neither draws nor hit-tests. This
 module only arranges numbers the session computed.
 """

@@ -15,6 +15,7 @@ energy-consistent variant (formulation ``reciprocal``).
 
 from __future__ import annotations
 
+import threading
 from functools import lru_cache
 
 import casadi as ca
@@ -32,6 +33,7 @@ N_STATES = len(STATE_NAMES)
 N_PARAMS = len(PARAM_NAMES)
 #: Parameter sets whose phase-matrix polynomials an :class:`ImpactModel` keeps.
 PHASE_CACHE_SIZE = 8
+_PHASE_LOCK = threading.Lock()
 
 
 
@@ -164,16 +166,22 @@ class ImpactModel:
         return a_zero + ps[:, None, None, None] * linear + ps[:, None, None, None] ** 2 * square
 
     def _phase_polynomial(self, params: Params) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Coefficients of ``A(p) = A0 + p A1 + p^2 A2`` of both phases, kept for the last few
-        parameter sets (a curve, its refinement and an impact of one design share them)."""
+        """Coefficients of ``A(p) = A0 + p A1 + p^2 A2`` of both phases, kept for the
+        :data:`PHASE_CACHE_SIZE` parameter sets used last (a curve, its refinement and an impact of
+        one design share them). Thread-safe: the explorer solves in a thread of its own."""
         key = tuple(params.as_list())
-        cache = self.__dict__.setdefault("_phase_cache", {})
-        if key not in cache:
-            a_minus, a_zero, a_plus = (np.array(self.phase_matrices(params, q)) for q in (-1.0, 0.0, 1.0))
-            if len(cache) >= PHASE_CACHE_SIZE:
+        with _PHASE_LOCK:
+            cache = self.__dict__.setdefault("_phase_cache", {})
+            if key in cache:
+                cache[key] = cache.pop(key)  # used last: evicted last
+                return cache[key]
+        a_minus, a_zero, a_plus = (np.array(self.phase_matrices(params, q)) for q in (-1.0, 0.0, 1.0))
+        value = (a_zero, (a_plus - a_minus) / 2, (a_plus + a_minus) / 2 - a_zero)
+        with _PHASE_LOCK:
+            cache[key] = value
+            while len(cache) > PHASE_CACHE_SIZE:
                 cache.pop(next(iter(cache)))
-            cache[key] = (a_zero, (a_plus - a_minus) / 2, (a_plus + a_minus) / 2 - a_zero)
-        return cache[key]
+        return value
 
 
 @lru_cache(maxsize=None)

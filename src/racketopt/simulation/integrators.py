@@ -186,10 +186,32 @@ def run_outputs(params: Params, ps, spec: ModelSpec, settings: SimSettings, t_en
                 names) -> dict[str, np.ndarray]:
     """Named numbers of many impact points on ``n_intervals + 1`` equal steps over ``[0, t_end]`` [s].
 
-    ``names``: outputs of :data:`racketopt.model.OUTPUT_NAMES` and states of
-    :data:`racketopt.model.STATE_NAMES`; returns ``{name: (n_points, nT)}``. The exact solution
-    computes only what is asked (CVODES integrates the states and outputs and picks the rows).
+    The exact solution computes only what is asked; CVODES integrates the states and outputs and
+    the rows asked for are picked.
+
+    Parameters
+    ----------
+    params : Params
+    ps : array_like
+        Impact points [m].
+    spec, settings : ModelSpec, SimSettings
+        ``settings.integrator`` chooses CVODES or the exact solution.
+    t_end : float
+        Horizon [s].
+    n_intervals : int
+        Output steps.
+    names : sequence of str
+        Outputs of :data:`racketopt.model.OUTPUT_NAMES` and states of
+        :data:`racketopt.model.STATE_NAMES`.
+
+    Returns
+    -------
+    dict
+        ``{name: (n_points, n_intervals + 1)}`` in SI units (rad/s^2, N, m, m/s, rad, rad/s, J).
     """
+    unknown = [n for n in names if n not in OUTPUT_NAMES and n not in STATE_NAMES]
+    if unknown:
+        raise KeyError(f"no output or state named {unknown[0]!r}")
     ps = np.atleast_1d(np.asarray(ps, dtype=float)).ravel()
     outputs = [n for n in names if n in OUTPUT_NAMES]
     if settings.integrator == "exact":
