@@ -12,10 +12,51 @@ import webbrowser
 
 from bokeh.application import Application
 from bokeh.application.handlers.function import FunctionHandler
+from bokeh.server.connection import ServerConnection
 from bokeh.server.server import Server
 
 from .page import ExplorerPage
 from .session import ExplorerSession
+
+
+def send_updates_whole() -> bool:
+    """Make the Bokeh server send all changes of one callback as one message (PATCH-DOC).
+
+    Bokeh's server writes every changed property as a message of its own; the browser applies
+    each in a task of its own and paints between them, so one slider move (the plot data, the
+    numbers, the typed entry, the sweet-spot line) cost two paints and the layouts forced in
+    between. The protocol carries a list of changes per message: here the changes a callback
+    makes are queued per connection and the first of its pending writes (which the server
+    awaits in order after the callback) sends them all, in their order; the others find the
+    queue empty. Returns False (and changes nothing) if this Bokeh's connection object lacks
+    what it needs (written against Bokeh 3.9).
+    """
+    if getattr(ServerConnection, "_racketopt_whole", False):
+        return True
+    one_by_one = getattr(ServerConnection, "send_patch_document", None)
+    if not callable(one_by_one):
+        return False
+
+    def send_patch_document(self, event):
+        queue = self.__dict__.setdefault("_racketopt_queue", [])
+        queue.append(event)
+
+        async def flush():
+            if not queue:
+                return
+            events = list(queue)
+            queue.clear()
+            if hasattr(self, "_socket"):
+                await self._socket.send_message(self.protocol.create("PATCH-DOC", events))
+            else:  # another Bokeh: its own way, one message per change
+                for e in events:
+                    await one_by_one(self, e)
+
+        return flush()
+
+    ServerConnection.send_patch_document = send_patch_document
+    ServerConnection._racketopt_whole = True
+    return True
 
 
 def make_application(config_path: str | None) -> Application:
@@ -46,6 +87,7 @@ def serve(config_path: str | None, port: int = 5006, address: str = "127.0.0.1",
     ready : callable, optional
         Called with the page's URL once the server listens (for tests and benchmarks).
     """
+    send_updates_whole()
     server = Server({"/": make_application(config_path)}, port=port, address=address,
                     allow_websocket_origin=[f"{address}:{port}", f"localhost:{port}"] if port else None)
     server.start()
