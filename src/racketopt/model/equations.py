@@ -91,6 +91,7 @@ class ImpactModel:
 
     def __init__(self, spec: ModelSpec = ModelSpec()):
         self.spec = spec
+        self._phase_cache: dict[tuple, tuple] = {}  # see _phase_polynomial
         y = ca.SX.sym("y", N_STATES)
         P = ca.SX.sym("P", N_PARAMS + 1)
         x1, x2, th, x3, v1, v2, om, v3 = ca.vertsplit(y)
@@ -170,8 +171,8 @@ class ImpactModel:
         :data:`PHASE_CACHE_SIZE` parameter sets used last (a curve, its refinement and an impact of
         one design share them). Thread-safe: the explorer solves in a thread of its own."""
         key = tuple(params.as_list())
+        cache = self._phase_cache
         with _PHASE_LOCK:
-            cache = self.__dict__.setdefault("_phase_cache", {})
             if key in cache:
                 cache[key] = cache.pop(key)  # used last: evicted last
                 return cache[key]

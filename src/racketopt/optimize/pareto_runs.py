@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .solver import run_start, start_slacks
+from .solver import design_of, run_start, start_slacks
 
 #: IPOPT options of a warm start from the neighbouring point's primal-dual solution.
 WARM_START = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-9,
@@ -43,9 +43,7 @@ def warm_run(problem, previous: Run, p_values) -> Run | None:
     if not stats["success"]:
         return None
     x = np.array(sol["x"]).ravel()
-    z = np.clip(x[:len(problem.names)], 0, 1)
-    design = {n: float(v) for n, v in zip(problem.names, problem.lower + (problem.upper - problem.lower) * z)}
-    return Run(True, float(sol["f"]), int(stats.get("iter_count", 0)), design, x, np.array(sol["lam_g"]).ravel(),
+    return Run(True, float(sol["f"]), int(stats.get("iter_count", 0)), design_of(problem, x), x, np.array(sol["lam_g"]).ravel(),
                np.array(sol["lam_x"]).ravel(), np.array(sol["lam_p"]).ravel())
 
 

@@ -136,7 +136,8 @@ def _verify_or_none(cfg: Config, params: Params, level=None, values=None) -> tup
         return None, str(exc)
 
 
-def starting_points(cfg: Config, problem: DesignNLP | None = None, p_values=None, log=None) -> np.ndarray:
+def starting_points(cfg: Config, problem: DesignNLP | None = None, p_values=None, log=None,
+                    scale: float | None = None) -> np.ndarray:
     """Seeded, reproducible starts in scaled variables: the baseline (or given starts) first.
 
     The others are uniform random draws (:func:`racketopt.optimize.multistart.random_starts`),
@@ -153,6 +154,8 @@ def starting_points(cfg: Config, problem: DesignNLP | None = None, p_values=None
         chain can pass those of the point it needs the starts at (its swept bound's value).
     log : callable, optional
         Receives one line about the screen.
+    scale : float, optional
+        The objective's scale of the problem built for a screen (default :func:`baseline_scale`).
 
     Returns
     -------
@@ -167,7 +170,7 @@ def starting_points(cfg: Config, problem: DesignNLP | None = None, p_values=None
     if d.solver.screen == 0 or d.solver.starts == 1:
         return random_starts(first, d.solver.starts, d.solver.seed)
     if problem is None:
-        problem = build_problem(cfg, baseline_scale(cfg))
+        problem = build_problem(cfg, baseline_scale(cfg) if scale is None else scale)
     screen = screen_starts(problem, d.solver.starts - 1, d.solver.screen, d.solver.seed, p_values, d.solver.tol)
     if log is not None:
         log(f"  screened {d.solver.screen} Sobol points in {screen.seconds:.1f} s ({screen.n_feasible} feasible"
@@ -215,9 +218,14 @@ def run_start(problem: DesignNLP, z0, p_values=None, index: int = 0):
         lam = {"g": np.array(sol["lam_g"]).ravel(), "p": np.array(sol["lam_p"]).ravel()}
     except RuntimeError as exc:  # the integrator failed inside IPOPT
         success, status, iters, x, fval = False, f"error: {exc}".splitlines()[0], 0, z0, np.inf
-    z = np.clip(x[: len(problem.names)], 0, 1)
-    design = {n: float(v) for n, v in zip(problem.names, problem.lower + (problem.upper - problem.lower) * z)}
-    return StartOutcome(index, list(map(float, z0)), success, status, fval, iters, design), lam
+    return StartOutcome(index, list(map(float, z0)), success, status, fval, iters, design_of(problem, x)), lam
+
+
+def design_of(problem: DesignNLP, x) -> dict[str, float]:
+    """The design ``{name: value}`` [SI] of an NLP vector ``x`` (its first entries: the variables
+    scaled to [0, 1], clipped there)."""
+    z = np.clip(np.asarray(x, dtype=float)[: len(problem.names)], 0, 1)
+    return {n: float(v) for n, v in zip(problem.names, problem.lower + (problem.upper - problem.lower) * z)}
 
 
 def fresh_problem(cfg: Config, scale) -> DesignNLP:
@@ -298,8 +306,7 @@ def solve(cfg: Config, log=print) -> SolveResult:
     except (IntegrationError, SolveError) as exc:
         return SolveResult("failed", f"the baseline design cannot be simulated: {exc}", cfg, cfg.params,
                            cfg.params, None, None, [], time.perf_counter() - t0, 0, float("nan"))
-    screening = cfg.design.solver.screen > 0 and cfg.design.solver.starts > 1
-    starts = starting_points(cfg, build_problem(cfg, scale) if screening else None, log=log)
+    starts = starting_points(cfg, log=log, scale=scale)
     problem, runs, (baseline_verified, baseline_failure) = _run_starts(cfg, scale, starts, log)
     outcomes: list[StartOutcome] = []
     best = None

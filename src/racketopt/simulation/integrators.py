@@ -171,15 +171,20 @@ def run_impacts(params: Params, ps, spec: ModelSpec, settings: SimSettings, t_en
     if settings.integrator != "exact":
         f = impacts_function(spec, t_end, n_intervals, settings, ps.size, with_states)
         return evaluate(f, params.as_list(), ps)
-    matrices = get_model(spec).phase_matrices_many(params, ps)
-    states = exact_states(params, ps, spec, t_end, n_intervals, matrices)  # (n, nT, 8)
     if with_states:
-        out = exact_outputs(params, ps, spec, states, OUTPUT_NAMES, matrices)
+        states, out = _exact_run(params, ps, spec, t_end, n_intervals, OUTPUT_NAMES)
         return [out["alpha"], np.swapaxes(states, 1, 2).reshape(-1, states.shape[1]),
                 np.stack([out[name] for name in OUTPUT_NAMES], axis=1).reshape(-1, states.shape[1])]
     names = ("alpha", "delta1") if spec.contact == "unilateral" else ("alpha",)
-    out = exact_outputs(params, ps, spec, states, names, matrices)
+    _states, out = _exact_run(params, ps, spec, t_end, n_intervals, names)
     return [out[name] for name in names]
+
+
+def _exact_run(params: Params, ps: np.ndarray, spec: ModelSpec, t_end: float, n_intervals: int, outputs):
+    """States ``(n, nT, 8)`` and the named ``outputs`` ``{name: (n, nT)}`` of the exact solution."""
+    matrices = get_model(spec).phase_matrices_many(params, ps)
+    states = exact_states(params, ps, spec, t_end, n_intervals, matrices)
+    return states, (exact_outputs(params, ps, spec, states, outputs, matrices) if outputs else {})
 
 
 def run_outputs(params: Params, ps, spec: ModelSpec, settings: SimSettings, t_end: float, n_intervals: int,
@@ -215,9 +220,7 @@ def run_outputs(params: Params, ps, spec: ModelSpec, settings: SimSettings, t_en
     ps = np.atleast_1d(np.asarray(ps, dtype=float)).ravel()
     outputs = [n for n in names if n in OUTPUT_NAMES]
     if settings.integrator == "exact":
-        matrices = get_model(spec).phase_matrices_many(params, ps)
-        states = exact_states(params, ps, spec, t_end, n_intervals, matrices)  # (n, nT, 8)
-        out = exact_outputs(params, ps, spec, states, outputs, matrices) if outputs else {}
+        states, out = _exact_run(params, ps, spec, t_end, n_intervals, outputs)
         return {n: out[n] if n in out else states[..., STATE_NAMES.index(n)] for n in names}
     _alpha, Y, O = run_impacts(params, ps, spec, settings, t_end, n_intervals, True)
     return {n: O[OUTPUT_NAMES.index(n)::len(OUTPUT_NAMES)] if n in OUTPUT_NAMES
