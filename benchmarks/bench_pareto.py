@@ -3,9 +3,11 @@
 The case: ``configs/pareto_vibration_power.yaml`` (the paper racket, ``wide_sweetspot.yaml``'s
 problem: six variables k1, k2, k3, m2, m3, I; worst first peak-to-peak of alpha over 7 zone
 points; m2 + m3 = 0.36 kg; mode 1 >= 60 Hz at the zone centre), its least rebound speed over
-the zone swept from 19.9 to 22.5 m/s in 15 points.
+the zone swept from 19.9 m/s to the most rebound any allowed design reaches (``to: best``), 15
+points placed along the front (``spacing: adaptive``).
 
-1. **racketopt**: ``pareto_front(cfg)`` (warm-started IPOPT, each point verified).
+1. **racketopt**: ``pareto_front(cfg)`` (the ends first, then warm-started IPOPT solves placed
+   along the front, each point verified).
 2. **NSGA-II** (pymoo, population 100, its default operators, seed 0) on the same two
    objectives: minimise the worst peak-to-peak over the zone and maximise the least rebound
    speed over it, each evaluation racketopt's own mapped CVODES integration of the 7 points
@@ -17,8 +19,11 @@ The hypervolume of each front (pymoo's ``HV`` indicator; objectives (worst peak-
 minus the least rebound speed), reference point (the baseline's worst peak-to-peak, minus
 19.0 m/s), both objectives divided by the reference's magnitudes) is printed for racketopt's
 verified points and for NSGA-II's non-dominated feasible points after racketopt's wall time
-and after ``--factor`` (default 10) times it. NSGA-II's points are not re-verified (they are
-what the user would get); racketopt's are its verified values.
+and after ``--factor`` (default 10) times it. NSGA-II's values are those of its own evaluations
+(what its user would get); racketopt's are its verified values (finer samples, tighter
+tolerances, exact contact law). For a like-for-like figure, NSGA-II's non-dominated feasible
+points at the end are also re-verified the way racketopt verifies its points, and the
+hypervolume of those verified values printed beside.
 
 Run: ``python benchmarks/bench_pareto.py [--factor F] [--json PATH]`` (needs ``pip install -e
 ".[bench]"`` for pymoo). No assertions; one run of each.
@@ -52,6 +57,7 @@ from racketopt.config import load, objective_points, reference_point  # noqa: E4
 from racketopt.config.params import PARAM_NAMES  # noqa: E402
 from racketopt.model.frequencies import natural_frequencies_expr  # noqa: E402
 from racketopt.optimize.nlp import settings_for_nlp  # noqa: E402
+from racketopt.optimize import verify  # noqa: E402
 from racketopt.optimize.pareto import pareto_front  # noqa: E402
 
 CONFIG = ROOT / "configs" / "pareto_vibration_power.yaml"
@@ -98,7 +104,18 @@ class RacketFront(Problem):
             self.evaluations += 1
         out["F"], out["G"] = np.array(F), np.array(G)
         # the feasible non-dominated set so far (for the hypervolume at racketopt's time)
-        self.history.append((time.perf_counter() - self.t0, np.array(F), np.array(G)))
+        self.history.append((time.perf_counter() - self.t0, np.array(F), np.array(G), np.array(X)))
+
+    def verified(self, X: np.ndarray) -> np.ndarray:
+        """The objectives (worst peak-to-peak, minus the least rebound) of designs X as racketopt verifies them."""
+        out = []
+        for x in X:
+            values = dict(zip(self.names, x))
+            values["m3"] = self.total - values["m2"]
+            ver = verify(self.cfg, self.cfg.params.replace(**values), values=values, locate=False)
+            rebound = next(r["value"] for r in ver.constraints if r["name"] == "rebound_speed")
+            out.append([ver.objective, -rebound])
+        return np.array(out)
 
 
 def hypervolume(F: np.ndarray, ref: np.ndarray) -> float:
@@ -109,18 +126,25 @@ def hypervolume(F: np.ndarray, ref: np.ndarray) -> float:
     return float(HV(ref_point=ref / scale)(F / scale))
 
 
-def nsga_points_until(history, t: float) -> np.ndarray:
-    """The feasible points NSGA-II evaluated up to time t."""
-    keep = [F[np.all(G <= 0, axis=1)] for s, F, G in history if s <= t]
-    return np.vstack(keep) if keep else np.zeros((0, 2))
+def nsga_points_until(history, t: float, designs: bool = False) -> np.ndarray:
+    """The feasible points NSGA-II evaluated up to time t (their objectives, or with ``designs`` their X)."""
+    keep = [(X if designs else F)[np.all(G <= 0, axis=1)] for s, F, G, X in history if s <= t]
+    return np.vstack(keep) if keep else np.zeros((0, 5 if designs else 2))
+
+
+def non_dominated(F: np.ndarray) -> np.ndarray:
+    """The indices of the rows of F (minimised objectives) that no other row dominates."""
+    return np.array([i for i, f in enumerate(F) if not np.any(np.all(F <= f, axis=1) & np.any(F < f, axis=1))],
+                    dtype=int)
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--factor", type=float, default=10.0)
+    ap.add_argument("--config", default=str(CONFIG), help="the front's config (default %(default)s)")
     ap.add_argument("--json")
     args = ap.parse_args(argv)
-    cfg = load(CONFIG)
+    cfg = load(args.config)
     t0 = time.perf_counter()
     front = pareto_front(cfg, log=lambda m: print(f"  [racketopt] {m}", flush=True))
     wall = time.perf_counter() - t0
@@ -133,10 +157,16 @@ def main(argv=None):
                    verbose=False)
     at_ours = nsga_points_until(problem.history, wall)
     at_end = nsga_points_until(problem.history, np.inf)
+    best = non_dominated(at_end)
+    t_verify = time.perf_counter()
+    verified_end = problem.verified(nsga_points_until(problem.history, np.inf, designs=True)[best])
+    print(f"re-verified NSGA-II's {best.size} non-dominated points in {time.perf_counter() - t_verify:.1f} s", flush=True)
     rows = [("racketopt pareto (15 points, verified)", wall, hv_ours, len(ours), "-"),
             ("NSGA-II at racketopt's time", wall, hypervolume(at_ours, ref), len(at_ours), "-"),
             (f"NSGA-II at {args.factor:g}x the time", problem.history[-1][0] if problem.history else 0.0,
-             hypervolume(at_end, ref), len(at_end), problem.evaluations)]
+             hypervolume(at_end, ref), len(at_end), problem.evaluations),
+            (f"NSGA-II at {args.factor:g}x, re-verified", problem.history[-1][0] if problem.history else 0.0,
+             hypervolume(verified_end, ref), len(verified_end), "-")]
     print("")
     print(f"{'front':<40}{'wall [s]':>10}{'hypervolume':>14}{'vs racketopt':>14}{'points':>8}  evaluations")
     for label, t, hv, n, evals in rows:

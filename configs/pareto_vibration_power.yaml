@@ -1,9 +1,12 @@
 # The trade-off between vibration and power of the paper's racket (configs/wide_sweetspot.yaml's
 # design problem): the worst first peak-to-peak of alpha over the zone is minimised while the
-# floor on the rebound speed at every zone point is swept from 19.9 to 22.5 m/s. The baseline racket
-# rebounds at 19.15 m/s at worst; the design with no floor at all already rebounds at 19.87 m/s,
-# so below that the bound is not active and the front starts there. `racketopt pareto configs/pareto_vibration_power.yaml` writes
-# the front (front.csv, front.json, front.png, designs.png); docs/design_problems.md explains it.
+# floor on the rebound speed at every zone point is swept from 19.9 m/s to the most rebound any
+# allowed design reaches (to: best, 22.60 m/s), its 15 points placed where the front trades
+# (spacing: adaptive): a floor from about 20.6 to 22.51 m/s is met by one design. The baseline
+# racket rebounds at 19.15 m/s at worst; the design with no floor at all already rebounds at
+# 19.87 m/s, so below that the bound is not active and the front starts there.
+# `racketopt pareto configs/pareto_vibration_power.yaml` writes the front (front.csv, front.json,
+# front.png, designs.png); docs/design_problems.md explains it.
 name: pareto_vibration_power
 description: Vibration against power of the paper racket, at fixed total mass.
 
@@ -51,5 +54,6 @@ design:
 pareto:
   bound: rebound_speed_min    # the second objective: the verified least rebound speed over the zone
   from: 19.9                  # m/s (below 19.87 the bound is not active: the optimum rebounds faster)
-  to: 22.5
+  to: best                    # the most rebound any design meeting the other constraints reaches
   points: 15
+  spacing: adaptive           # the points along the front, not evenly in the floor

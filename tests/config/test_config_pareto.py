@@ -85,10 +85,31 @@ BAD = {  # the edits of PARETO, the key and line of the error, its words
 }
 
 
-@pytest.mark.parametrize("name", BAD)
-def test_a_bad_levels_entry_is_one_line_with_file_line_and_key(name):
-    edits, key, line, words = BAD[name]
-    text = HEAD + PARETO
+TWO = HEAD + "\n".join(PARETO.splitlines()[:5]) + "\n"  # the flat form: a front of two objectives
+
+
+def test_a_front_of_two_objectives_may_end_at_the_best_value_and_place_its_points_along_it():
+    s = loads(TWO.replace("to: 18.4", "to: best") + "  spacing: adaptive\n").pareto
+    assert (s.to_best, s.spacing, s.points, s.values) == (True, "adaptive", 4, (17.8,))
+    assert s.sweep_to(18.7) == pytest.approx((17.8, 18.1, 18.4, 18.7))
+    s = loads(TWO + "  spacing: adaptive\n").pareto
+    assert (s.to_best, s.values, s.points) == (False, (17.8, 18.4), 4)  # the two ends; the rest is placed
+    assert loads(TWO).pareto.spacing == "even"
+
+
+TWO_BAD = {  # text edits of TWO, the key and line of the error, its words
+    "an unknown spacing": ([("points: 4\n", "points: 4\n  spacing: dense\n")], "spacing", L["points"] + 1,
+                           "must be one of even, adaptive (got 'dense')"),
+    "best for the levels": ([("to: 18.4\n", "to: 18.4\n  levels: {bound: hand_force_max, from: 210, to: best}\n")],
+                            "levels.to", L["to"] + 1, "best is for a front of two objectives"),
+    "adaptive with levels": ([("points: 4\n", "points: 4\n  spacing: adaptive\n  levels: {bound: hand_force_max, "
+                                               "from: 210, to: 196}\n")], "spacing", L["points"] + 1,
+                             "adaptive is for a front of two objectives"),
+}
+
+
+def _refused_in_one_line(text: str, edits, key: str, line: int, words: str) -> None:
+    """``text`` with ``edits`` made is refused with one line naming the file, line and key."""
     for old, new in edits:
         assert old in text
         text = text.replace(old, new, 1)
@@ -97,6 +118,16 @@ def test_a_bad_levels_entry_is_one_line_with_file_line_and_key(name):
     message = str(info.value)
     assert len(message.splitlines()) == 1 and words in message, message
     assert message.startswith(f"front.yaml:{line}: pareto.{key}: "), message
+
+
+@pytest.mark.parametrize("name", TWO_BAD)
+def test_a_bad_spacing_or_end_is_one_line_with_file_line_and_key(name):
+    _refused_in_one_line(TWO, *TWO_BAD[name])
+
+
+@pytest.mark.parametrize("name", BAD)
+def test_a_bad_levels_entry_is_one_line_with_file_line_and_key(name):
+    _refused_in_one_line(HEAD + PARETO, *BAD[name])
 
 
 def test_the_command_refuses_a_bad_levels_entry_at_once(tmp_path, capsys):

@@ -29,6 +29,23 @@ the front is then the grid of the two sweeps (``points`` x ``levels.points`` poi
 
 ``levels.bound`` must be another bound than ``bound``, of another quantity (not
 ``frequency_mode_1_min`` with ``frequency_mode_1_max``).
+
+A front of two objectives may also say where its points go and where it ends::
+
+    pareto:
+      bound: rebound_speed_min
+      from: 19.9
+      to: best          # as far as the quantity can go: the most rebound any allowed design reaches
+      points: 15
+      spacing: adaptive # along the front where it trades, not evenly in the bound
+
+``to: best`` ends the sweep at the best value of the bounded quantity that a design meeting
+every other constraint reaches (the largest for a minimum bound, the smallest for a maximum),
+found by a solve of its own (the front's anchor). ``spacing: adaptive`` places the points
+between the two ends where the front is farthest from its neighbours, so that a stretch where
+the bound is not active (one design answers many values of the bound) does not take points
+from the stretches where the objectives trade; ``even`` (the default) takes the values
+``from``, ..., ``to`` evenly spaced. Both are for fronts of two objectives (no ``levels``).
 """
 
 from __future__ import annotations
@@ -46,6 +63,10 @@ MAX_FRONT_POINTS = 201
 DEFAULT_POINTS, DEFAULT_LEVELS = 15, 3
 
 _SWEEP_KEYS = ("bound", "from", "to", "points")
+#: The spacings of a front of two objectives' points (``pareto.spacing``).
+SPACINGS = ("even", "adaptive")
+#: ``pareto.to`` that ends the sweep at the best value the bounded quantity can reach.
+BEST = "best"
 
 
 @dataclass(frozen=True)
@@ -62,12 +83,31 @@ class ParetoSettings:
         The second swept bound of a front of three objectives (None: two objectives).
     level_values : tuple of float
         Its values (the levels), in its unit; empty for two objectives.
+    spacing : str
+        ``even`` (the values above) or ``adaptive`` (the points placed along the front between
+        its two ends; ``values`` then holds only the ends).
+    to_best : bool
+        The sweep ends at the best value of the bounded quantity any allowed design reaches
+        (``to: best``); ``values`` then holds only the first end.
+    points : int
+        Points of the sweep (``len(values)`` unless adaptive or ``to_best``).
     """
 
     bound: str
     values: tuple[float, ...]
     level_bound: str | None = None
     level_values: tuple[float, ...] = ()
+    spacing: str = "even"
+    to_best: bool = False
+    points: int = 0
+
+    def __post_init__(self):
+        if not self.points:
+            object.__setattr__(self, "points", len(self.values))
+
+    def sweep_to(self, end: float) -> tuple[float, ...]:
+        """The evenly spaced values of the bound from ``from`` to ``end`` (``points`` of them)."""
+        return tuple(float(v) for v in np.linspace(self.values[0], end, self.points))
 
     @property
     def bounds(self) -> tuple[str, ...]:
@@ -80,8 +120,10 @@ class ParetoSettings:
         return len(self.values) * max(1, len(self.level_values))
 
 
-def _sweep(tree: Tree, key: str, p: dict, allowed: list[str], default_points: int) -> tuple[str, tuple[float, ...]]:
-    """The bound and values of one sweep ``{bound, from, to, points}`` at ``key``."""
+def _sweep(tree: Tree, key: str, p: dict, allowed: list[str], default_points: int,
+           best: bool = False) -> tuple[str, tuple[float, ...]]:
+    """The bound and values of one sweep ``{bound, from, to, points}`` at ``key`` (``best``: ``to`` may be
+    ``best``, and the values are then ``(from,)``)."""
     for k in ("bound", "from", "to"):
         if k not in p:
             raise tree.error(key, f"needs {k}")
@@ -89,26 +131,40 @@ def _sweep(tree: Tree, key: str, p: dict, allowed: list[str], default_points: in
         known = ", ".join(allowed) or "none: add a constraint such as rebound_speed: {min: ...}"
         raise tree.error(f"{key}.bound", f"must be a bound of the design problem (here: {known}; got {p['bound']!r})")
     lo = number(tree, f"{key}.from", p["from"])
+    n = number(tree, f"{key}.points", p.get("points", default_points), integer=True, minimum=2,
+               maximum=MAX_FRONT_POINTS)
+    if best and p["to"] == BEST:
+        return p["bound"], (float(lo),)
+    if isinstance(p["to"], str) and p["to"].strip() == BEST:
+        raise tree.error(f"{key}.to", "best is for a front of two objectives: give a number here")
     hi = number(tree, f"{key}.to", p["to"])
     if lo == hi:
         raise tree.error(f"{key}.to", f"must differ from {key}.from")
-    n = number(tree, f"{key}.points", p.get("points", default_points), integer=True, minimum=2,
-               maximum=MAX_FRONT_POINTS)
     return p["bound"], tuple(float(v) for v in np.linspace(lo, hi, n))
 
 
 def parse_pareto(tree: Tree, design: Design | None) -> ParetoSettings | None:
     """``pareto``: {bound, from, to, points[, levels: {bound, from, to, points}]}; needs a design problem
     that has the bounds."""
-    p = section(tree, tree.data, "pareto", (*_SWEEP_KEYS, "levels"))
+    p = section(tree, tree.data, "pareto", (*_SWEEP_KEYS, "levels", "spacing"))
     if not p:
         return None
     if design is None:
         raise tree.error("pareto", "needs a design section: the front trades its objective against one of its bounds")
     allowed = bound_names(design.constraints)
-    bound, values = _sweep(tree, "pareto", p, allowed, DEFAULT_POINTS)
-    if p.get("levels") is None:
-        return ParetoSettings(bound, values)
+    two = p.get("levels") is None
+    bound, values = _sweep(tree, "pareto", p, allowed, DEFAULT_POINTS, best=two)
+    spacing = p.get("spacing", "even")
+    if spacing not in SPACINGS:
+        raise tree.error("pareto.spacing", f"must be one of {', '.join(SPACINGS)} (got {spacing!r})")
+    if two:
+        points = int(p.get("points", DEFAULT_POINTS))
+        to_best = p["to"] == BEST
+        if spacing == "adaptive" and not to_best:
+            values = (values[0], values[-1])
+        return ParetoSettings(bound, values, spacing=spacing, to_best=to_best, points=points)
+    if spacing != "even":
+        raise tree.error("pareto.spacing", "adaptive is for a front of two objectives (without levels)")
     levels = section(tree, p, "pareto.levels", _SWEEP_KEYS)
     level_bound, level_values = _sweep(tree, "pareto.levels", levels, allowed, DEFAULT_LEVELS)
     if level_bound == bound:

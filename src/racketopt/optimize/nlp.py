@@ -77,6 +77,9 @@ class DesignNLP:
     objective_function : casadi.Function or None
         ``f(x, p)``: the NLP objective of the NLP variables and parameters (for checks of its
         value and derivatives).
+    anchor_index : int or None
+        An anchor problem (``build_problem(..., anchor=name)``): where the bound made a variable
+        sits in the NLP vector x [the bound's unit]; None for the design problem.
     """
 
     cfg: Config
@@ -97,6 +100,15 @@ class DesignNLP:
     p_values: np.ndarray
     objective_unit_scale: float
     objective_function: ca.Function | None = None
+    anchor_index: int | None = None
+    #: ``J(x, p)``: the derivatives of the constraints g by the bounds (the NLP parameters after the fixed
+    #: model parameters, in ``p_names`` order); constant, since every bound enters g linearly.
+    bound_jacobian: ca.Function | None = None
+
+
+#: Weight of the design problem's objective beside the bound in an anchor problem: among the
+#: designs that reach (nearly) the best value of the bounded quantity, the least objective.
+ANCHOR_TIE = 1e-3
 
 
 def settings_for_nlp(cfg: Config) -> SimSettings:
@@ -116,10 +128,15 @@ def nlp_spec(cfg: Config) -> ModelSpec:
     return cfg.spec
 
 
-def build_problem(cfg: Config, scale: float, options: dict | None = None) -> DesignNLP:
+def build_problem(cfg: Config, scale: float, options: dict | None = None, anchor: str | None = None) -> DesignNLP:
     """The NLP of a config's design problem (``scale``: baseline peak-to-peak [rad/s^2]).
 
     ``options``: further IPOPT options (e.g. warm-start settings for a front's neighbours).
+    ``anchor``: a bound of the problem (a name of :func:`racketopt.config.design.bound_names`)
+    made a variable t of the NLP instead of a parameter, and the objective the best t (the
+    largest for a minimum bound, the smallest for a maximum) with the design problem's objective
+    as a tie break (:data:`ANCHOR_TIE`): the end of a front that reaches as far as its bounded
+    quantity can go (every other constraint holds).
     """
     d = cfg.design
     o = d.objective
@@ -138,8 +155,15 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None) -> Des
     fixed = ca.MX.sym("theta_fixed", len(PARAM_NAMES))
     p_syms, p_names, p_values = [fixed], list(PARAM_NAMES), list(cfg.params.as_list())
 
+    anchored = []  # the anchor variable t, its start value
+
     def knob(name, value):
         sym = ca.MX.sym(name)
+        if name == anchor:  # a variable of the NLP after the slacks made so far
+            anchored.extend([sym, float(value), nv + sum(int(x.numel()) for x in slacks)])
+            slacks.append(sym)
+            extra_init.append(ca.MX(float(value)))
+            return sym
         p_syms.append(sym)
         p_names.append(name)
         p_values.append(float(value))
@@ -297,6 +321,12 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None) -> Des
             add("hand_force", ca.vertcat(hand - cap, -hand - cap) / c.hand_force_max, -ca.inf, 0.0,
                 None, c.hand_force_max)
 
+    if anchor is not None:
+        if not anchored:
+            raise SolveError(f"{anchor} is not a bound of the design problem")
+        t_sym, t_start, _index = anchored
+        sense = -1.0 if anchor.endswith("_min") else 1.0  # a minimum bound: the largest t
+        f = sense * t_sym / max(abs(t_start), 1e-9) + ANCHOR_TIE * f
     x = ca.vertcat(z, *slacks)
     n_slack = int(x.numel()) - nv
     opts = {
@@ -317,6 +347,9 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None) -> Des
     P = ca.vertcat(*p_syms)
     opts.update(options or {})
     solver = ca.nlpsol("design", "ipopt", {"x": x, "p": P, "f": f, "g": ca.vertcat(*g)}, opts)
+    knobs = ca.vertcat(*p_syms[1:])
+    bound_jacobian = ca.Function("bound_jacobian", [x, P], [ca.jacobian(ca.vertcat(*g), knobs)]) \
+        if knobs.numel() else None
     init = ca.Function("init", [z, P], [ca.vertcat(*[ca.mmax(A_obj[j, :]) for j in range(n_obj)]),
                                         ca.vertcat(*[ca.mmin(A_obj[j, :]) for j in range(n_obj)]),
                                         ca.vertcat(ca.MX(0, 1), *extra_init)])
@@ -328,7 +361,7 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None) -> Des
         unit_scale = robust_unit_scale(robust, robust_scales, cfg.params.v0, scale)
     return DesignNLP(cfg, names, lower, upper, solver, lbx, ubx, np.array(lbg), np.array(ubg), n_slack,
                     init, scale, points, rows, p_names, np.array(p_values), unit_scale,
-                    ca.Function("objective", [x, P], [f]))
+                    ca.Function("objective", [x, P], [f]), anchored[2] if anchored else None, bound_jacobian)
 
 
 def spec_constraints(add, knob, cfg: Config, values: dict, changes: dict):

@@ -194,7 +194,7 @@ def _point(cfg: Config, problem, spot_level: float, cell: dict[str, float], run)
     slopes = [float(-problem.objective_unit_scale * run.lam_p[problem.p_names.index(n)]) for n in names]
     level_slope = slopes[1] if level is not None else None
     try:
-        ver = verify(bounded, params, spot_level, run.design)
+        ver = verify(bounded, params, spot_level, run.design, locate=False)
     except IntegrationError as exc:
         return FrontPoint(value, "unverified", dict(run.design), params, None, None, slopes[0], run.iterations,
                           level=level, level_slope=level_slope, message=f"the verification could not run: {exc}",
@@ -206,8 +206,8 @@ def _point(cfg: Config, problem, spot_level: float, cell: dict[str, float], run)
     message = "" if ver.feasible else "the verified design violates " + ", ".join(bad)
     inactive = [n for n, r in zip(names, records) if r is not None and not r["active"]]
     if ver.feasible and inactive:
-        message = ("the bound is not active here: the point is the optimum without it" if len(names) == 1 else
-                   f"not active here: {' and '.join(inactive)} (the point is the optimum without it)")
+        message = ("the bound is not active here: the design goes beyond it" if len(names) == 1 else
+                   f"not active here: {' and '.join(inactive)} (the design goes beyond it)")
     return FrontPoint(value, status, dict(run.design), params, ver.objective, quantities[0], slopes[0],
                       run.iterations, message=message, level=level,
                       level_quantity=quantities[1] if level is not None else None, level_slope=level_slope, run=run)
@@ -318,6 +318,10 @@ def pareto_front(cfg: Config, log=print) -> Front:
     t0 = time.perf_counter()
     bound = cfg.pareto.bound
     record_name, better = bound_quantity(bound)
+    if cfg.pareto.spacing == "adaptive" or cfg.pareto.to_best:
+        from .pareto_adaptive import front_from_ends
+
+        return front_from_ends(cfg, log)
     base = baseline_of(cfg)
     parts = [c for c in chains(cfg.pareto.values) if c[0]]
     calls = [(_chain, (cfg, base.scale, base.spot_level, values, first)) for values, first in parts]

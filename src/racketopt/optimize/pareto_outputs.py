@@ -15,6 +15,7 @@ from ..io.files import write_csv, write_json
 from ..io.record import provenance
 from ..units import unit_of
 from .pareto import Front, pareto_front
+from .pareto_ends import ANCHOR_MARGIN
 
 
 def _num(x):
@@ -52,6 +53,9 @@ def front_rows(front: Front) -> tuple[list[str], list[list]]:
 
 METHOD = ("epsilon-constraint on the design problem's bound, warm-started from the neighbour, each point verified as "
           "solve verifies; slope = -multiplier of the bound (envelope theorem)")
+METHOD_ENDS = ("epsilon-constraint on the design problem's bound, solved from its ends: a multi-start at pareto.from "
+               "whose distinct local optima seed the far end{anchor}; the points between {spacing}; each point "
+               "verified as solve verifies; slope = -multiplier of the bound (envelope theorem)")
 METHOD_GRID = ("epsilon-constraint on a grid of two bounds of the design problem: per level of the second bound, "
                "chains of warm starts along the first from its two ends, each chain's first point warm-started from "
                "the neighbouring level's; every point verified as solve verifies; slopes = -multipliers of the two "
@@ -73,9 +77,23 @@ def front_dict(front: Front) -> dict:
         out["baseline"][front.level_quantity] = front.baseline_level_quantity
     out.update({"points": [dict(zip(columns, row)) for row in rows],
                 "knee": next((dict(zip(columns, row)) for row, p in zip(rows, front.points) if p.knee), None),
-                "wall_time_s": front.wall_time_s, "method": METHOD if front.level_bound is None else METHOD_GRID,
+                "wall_time_s": front.wall_time_s, "method": method_of(front.cfg.pareto),
                 "notes": front.notes})
     return out
+
+
+def method_of(s) -> str:
+    """How a front of the ``pareto`` section ``s`` is made (front.json's ``method``)."""
+    if s.level_bound is not None:
+        return METHOD_GRID
+    if s.spacing == "even" and not s.to_best:
+        return METHOD
+    anchor = (" (to: best: the anchor, the best value of the bounded quantity reached from any seed with every other "
+              f"constraint held, the sweep ending {ANCHOR_MARGIN:g} of its length inside it)" if s.to_best else "")
+    spacing = ("bisect the widest gaps along the front (objective and quantity scaled to the front's range), each "
+               "warm-started from both neighbours, the better kept" if s.spacing == "adaptive" else
+               "evenly spaced: two chains of warm starts from the two ends, carried across the middle where better")
+    return METHOD_ENDS.format(anchor=anchor, spacing=spacing)
 
 
 def summary_lines(front: Front) -> list[str]:
@@ -190,7 +208,9 @@ def write_front(front: Front, out, log=print) -> None:
 def pareto_and_write(cfg, out, log=print) -> Front:
     """Compute the front of ``cfg`` and write front.csv, front.json, front.png and designs.png to ``out``."""
     s = cfg.pareto
-    text = f"{s.bound} from {s.values[0]:g} to {s.values[-1]:g} ({len(s.values)} points)"
+    end = "the best value any allowed design reaches" if s.to_best else f"{s.values[-1]:g}"
+    text = f"{s.bound} from {s.values[0]:g} to {end} ({s.points} points" + (
+        ", placed along the front)" if s.spacing == "adaptive" else ")")
     if s.level_bound is not None:
         text += (f" at {len(s.level_values)} levels of {s.level_bound} from {s.level_values[0]:g} to "
                  f"{s.level_values[-1]:g}")

@@ -10,7 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .solver import design_of, run_start, start_slacks
+from .nlp import build_problem
+from .solver import design_of, fresh_problem, run_start, start_slacks
 
 #: IPOPT options of a warm start from the neighbouring point's primal-dual solution.
 WARM_START = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-9,
@@ -32,6 +33,51 @@ class Run:
     lam_p: np.ndarray
 
 
+def bound_multipliers(problem, x, lam_g, lam_p) -> np.ndarray:
+    """The multipliers of the NLP parameters with those of the bounds recomputed from the constraints'.
+
+    IPOPT's parameter multipliers come from a reverse sweep through the integrator, which keeps
+    state in the integrator's memory: the same run after another on the same problem can differ
+    in their last digits. Every bound enters g linearly, so its multiplier is ``-J^T lam_g`` with
+    the constant Jacobian of g by the bounds (``problem.bound_jacobian``), which depends on the
+    run's x and lam_g alone: the same wherever and after whatever the run was made. The entries
+    of the fixed model parameters are IPOPT's (a front uses only the bounds').
+    """
+    lam_p = np.array(lam_p, dtype=float).ravel()
+    if problem.bound_jacobian is None:
+        return lam_p
+    J = np.asarray(problem.bound_jacobian(x, problem.p_values))
+    lam_p[lam_p.size - J.shape[1]:] = -J.T @ np.asarray(lam_g, dtype=float).ravel()
+    return lam_p
+
+
+def front_problem(cfg, scale: float, options: dict | None = None, anchor: str | None = None):
+    """The built problem of a front's runs, one per process and kind (:data:`_PROBLEMS`).
+
+    A run's design, objective and constraint multipliers do not depend on the runs made before
+    it on the same problem, and its bounds' multipliers are recomputed from them
+    (:func:`bound_multipliers`), so a front's points are the same on a problem built once per
+    process as on one built afresh for each run; the build (about 0.2 s, and the verification's
+    functions that a fresh build clears) is saved. Not for a ``robust`` objective, whose gradient
+    is itself a reverse sweep through the integrator: each of its runs gets a fresh problem
+    (:func:`~racketopt.optimize.solver.fresh_problem`).
+    """
+    import pickle
+
+    if cfg.design.objective.name == "robust":  # its gradient is a reverse sweep through the integrator
+        return fresh_problem(cfg, scale, options, anchor)
+    key = (pickle.dumps(cfg), float(scale), tuple(sorted((options or {}).items())), anchor)
+    if key not in _PROBLEMS:
+        if len(_PROBLEMS) >= 8:
+            _PROBLEMS.pop(next(iter(_PROBLEMS)))
+        _PROBLEMS[key] = build_problem(cfg, scale, options, anchor)
+    return _PROBLEMS[key]
+
+
+#: The problems of :func:`front_problem` in this process, oldest first (at most 8).
+_PROBLEMS: dict = {}
+
+
 def warm_run(problem, previous: Run, p_values) -> Run | None:
     """IPOPT from a neighbour's primal-dual solution (None when it does not succeed)."""
     try:
@@ -43,8 +89,9 @@ def warm_run(problem, previous: Run, p_values) -> Run | None:
     if not stats["success"]:
         return None
     x = np.array(sol["x"]).ravel()
-    return Run(True, float(sol["f"]), int(stats.get("iter_count", 0)), design_of(problem, x), x, np.array(sol["lam_g"]).ravel(),
-               np.array(sol["lam_x"]).ravel(), np.array(sol["lam_p"]).ravel())
+    lam_g = np.array(sol["lam_g"]).ravel()
+    return Run(True, float(sol["f"]), int(stats.get("iter_count", 0)), design_of(problem, x), x, lam_g,
+               np.array(sol["lam_x"]).ravel(), bound_multipliers(problem, x, lam_g, sol["lam_p"]))
 
 
 def cold_run(cold, z0, p_values, index) -> Run | None:
@@ -54,7 +101,7 @@ def cold_run(cold, z0, p_values, index) -> Run | None:
         return None
     x = _solution_of(cold, outcome, p_values)
     return Run(True, outcome.objective, outcome.iterations, outcome.design, x, lam["g"], np.zeros(x.size),
-               lam["p"])
+               bound_multipliers(cold, x, lam["g"], lam["p"]))
 
 
 def _solution_of(problem, outcome, p_values) -> np.ndarray:
@@ -74,3 +121,24 @@ def p_values_at(problem, cell: dict[str, float]) -> np.ndarray:
     for name, value in cell.items():
         p_values[problem.p_names.index(name)] = value
     return p_values
+
+
+def anchor_run(problem, design: dict) -> tuple[float, dict] | None:
+    """IPOPT on an anchor problem (``build_problem(..., anchor=bound)``) from ``design``.
+
+    Returns
+    -------
+    (float, dict) or None
+        The best value of the bound the run reached (the NLP's variable t) [its unit] and the
+        design there; None when IPOPT does not succeed.
+    """
+    z = z_of(problem, design)
+    try:
+        sol = problem.nlp_solver(x0=np.r_[z, start_slacks(problem, z, problem.p_values)], p=problem.p_values,
+                                 lbx=problem.lbx, ubx=problem.ubx, lbg=problem.lbg, ubg=problem.ubg)
+    except RuntimeError:
+        return None
+    if not problem.nlp_solver.stats()["success"]:
+        return None
+    x = np.array(sol["x"]).ravel()
+    return float(x[problem.anchor_index]), design_of(problem, x)

@@ -228,18 +228,19 @@ def design_of(problem: DesignNLP, x) -> dict[str, float]:
     return {n: float(v) for n, v in zip(problem.names, problem.lower + (problem.upper - problem.lower) * z)}
 
 
-def fresh_problem(cfg: Config, scale) -> DesignNLP:
+def fresh_problem(cfg: Config, scale, options: dict | None = None, anchor: str | None = None) -> DesignNLP:
     """:func:`~racketopt.optimize.nlp.build_problem` on freshly built CVODES functions.
 
     CasADi's reverse-mode derivatives through an integrator (IPOPT's parameter multipliers, an
     exact Hessian) keep state from one call to the next in the integrator's memory, so a start
     run after another on the same (cached) functions can differ from the same start run alone
     in the last digits. Each start gets its own functions: its outcome depends on its start
-    point only, whichever process runs it and whatever ran before.
+    point only, whichever process runs it and whatever ran before. ``options`` and ``anchor``
+    as for :func:`~racketopt.optimize.nlp.build_problem`.
     """
     integrators.impacts_function.cache_clear()
     integrators._stacked_function.cache_clear()  # impacts_function's building block, cached on its own
-    return build_problem(cfg, scale)
+    return build_problem(cfg, scale, options, anchor)
 
 
 def _log_start(log, outcome: StartOutcome, n_starts: int) -> None:

@@ -27,7 +27,7 @@ class Verified:
 
     objective: float
     peak_to_peak: list[float]
-    sweet_spot: SweetSpot
+    sweet_spot: SweetSpot | None  # None: not located (verify(..., locate=False))
     constraints: list[dict]
     feasible: bool
 
@@ -37,7 +37,8 @@ def _or_nan(value: float | None) -> float:
     return float("nan") if value is None else float(value)
 
 
-def verify(cfg: Config, params: Params, level: float | None = None, values: dict | None = None) -> Verified:
+def verify(cfg: Config, params: Params, level: float | None = None, values: dict | None = None,
+           locate: bool = True) -> Verified:
     """Re-simulate a design independently (finer samples, 100x tighter tolerances, exact contact).
 
     Parameters
@@ -51,6 +52,10 @@ def verify(cfg: Config, params: Params, level: float | None = None, values: dict
     values : dict, optional
         The design-variable values that gave ``params`` (lead [g], tension [lb], model
         parameters); default: read the model parameters from ``params``, lead 0 g.
+    locate : bool
+        Re-locate the sweet spot by a sweep (default). False skips the sweep when no objective
+        or constraint needs a located spot (a front's points report none): ``sweet_spot`` is
+        then None.
 
     Returns
     -------
@@ -74,6 +79,8 @@ def verify(cfg: Config, params: Params, level: float | None = None, values: dict
     if kinds - {"vibration"}:  # the shock and power sweet spots re-located on the sweep's range too
         spots = three_sweet_spots(cfg, params, fine, level, tuple(kinds - {"vibration"}))
         curve, located = spots.vibration, spots.spots()
+    elif not locate and not kinds:
+        curve, located = None, {}
     else:
         curve = curve_for_config(cfg, params, fine, level)
         located = {"vibration": curve.sweet_spot}
