@@ -95,6 +95,7 @@ def test_a_front_of_two_objectives_may_end_at_the_best_value_and_place_its_point
     s = loads(TWO + "  spacing: adaptive\n").pareto
     assert (s.to_best, s.values, s.points) == (False, (17.8, 18.4), 4)  # the two ends; the rest is placed
     assert loads(TWO).pareto.spacing == "even"
+    assert loads(TWO.replace("points: 4", "points: 1e1")).pareto.points == 10  # numeric text, as YAML 1.1 reads it
 
 
 TWO_BAD = {  # text edits of TWO, the key and line of the error, its words
@@ -102,6 +103,9 @@ TWO_BAD = {  # text edits of TWO, the key and line of the error, its words
                            "must be one of even, adaptive (got 'dense')"),
     "best for the levels": ([("to: 18.4\n", "to: 18.4\n  levels: {bound: hand_force_max, from: 210, to: best}\n")],
                             "levels.to", L["to"] + 1, "best is for a front of two objectives"),
+    "best for an equality": ([("    rebound_speed: {min: 18.0}\n", "    rebound_speed: {min: 18.0}\n    total_mass: fixed\n"),
+                              ("bound: rebound_speed_min", "bound: total_mass"), ("to: 18.4", "to: best")],
+                             "to", L["to"] + 1, "total_mass is an equality"),
     "adaptive with levels": ([("points: 4\n", "points: 4\n  spacing: adaptive\n  levels: {bound: hand_force_max, "
                                                "from: 210, to: 196}\n")], "spacing", L["points"] + 1,
                              "adaptive is for a front of two objectives"),

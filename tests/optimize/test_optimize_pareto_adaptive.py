@@ -59,6 +59,28 @@ def test_the_anchor_is_the_most_rebound_of_the_scan(scan):
     assert t == pytest.approx(rb[-1], abs=2e-3)  # the NLP's integration against the scan's
 
 
+def test_the_anchor_of_a_hand_force_cap_is_the_least_peak_hand_force_of_the_scan():
+    # ONE with a cap on the peak hand force: it falls as k2 stiffens (scanned), so the least any allowed
+    # design has is at k2's upper bound; the anchor starts from a design 6 N above it
+    data = copy.deepcopy(ONE)
+    data["design"]["constraints"]["hand_force"] = {"max": 260.0}
+    data["pareto"] = {"bound": "hand_force_max", "from": 260.0, "to": "best", "points": 3}
+    cfg = from_dict(data)
+    k2 = np.linspace(*K2, 13)
+    hand = [next(r["value"] for r in verify(cfg, cfg.params.replace(k2=k)).constraints if r["name"] == "hand_force")
+            for k in k2]
+    assert np.all(np.diff(hand) < 0)
+    start = hand[int(np.searchsorted(k2, 2.0e5))]
+    t, design = anchor_from(cfg, baseline_scale(cfg), {"k2": 2.0e5}, start)
+    assert design["k2"] == pytest.approx(K2[1], rel=1e-4) and t == pytest.approx(hand[-1], rel=2e-3)
+
+
+def test_a_front_of_two_points_to_best_is_its_two_ends():
+    front = pareto_front(_one(to="best", spacing="adaptive", points=2), log=lambda *_a: None)
+    assert [p.status for p in front.points] == ["optimal", "optimal"]
+    assert front.points[0].bound == pytest.approx(17.6) and front.points[1].bound > 19.0
+
+
 def test_an_anchor_needs_a_bound_of_the_problem():
     cfg = from_dict(ONE)
     with pytest.raises(SolveError, match="hand_force_max is not a bound"):

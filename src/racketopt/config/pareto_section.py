@@ -117,13 +117,13 @@ class ParetoSettings:
     @property
     def size(self) -> int:
         """Points of the front (of the grid)."""
-        return len(self.values) * max(1, len(self.level_values))
+        return self.points * max(1, len(self.level_values))
 
 
 def _sweep(tree: Tree, key: str, p: dict, allowed: list[str], default_points: int,
-           best: bool = False) -> tuple[str, tuple[float, ...]]:
-    """The bound and values of one sweep ``{bound, from, to, points}`` at ``key`` (``best``: ``to`` may be
-    ``best``, and the values are then ``(from,)``)."""
+           best: bool = False) -> tuple[str, tuple[float, ...], int]:
+    """The bound, values and number of points of one sweep ``{bound, from, to, points}`` at ``key``
+    (``best``: ``to`` may be ``best``, and the values are then ``(from,)``)."""
     for k in ("bound", "from", "to"):
         if k not in p:
             raise tree.error(key, f"needs {k}")
@@ -133,14 +133,14 @@ def _sweep(tree: Tree, key: str, p: dict, allowed: list[str], default_points: in
     lo = number(tree, f"{key}.from", p["from"])
     n = number(tree, f"{key}.points", p.get("points", default_points), integer=True, minimum=2,
                maximum=MAX_FRONT_POINTS)
-    if best and p["to"] == BEST:
-        return p["bound"], (float(lo),)
     if isinstance(p["to"], str) and p["to"].strip() == BEST:
+        if best:
+            return p["bound"], (float(lo),), n
         raise tree.error(f"{key}.to", "best is for a front of two objectives: give a number here")
     hi = number(tree, f"{key}.to", p["to"])
     if lo == hi:
         raise tree.error(f"{key}.to", f"must differ from {key}.from")
-    return p["bound"], tuple(float(v) for v in np.linspace(lo, hi, n))
+    return p["bound"], tuple(float(v) for v in np.linspace(lo, hi, n)), n
 
 
 def parse_pareto(tree: Tree, design: Design | None) -> ParetoSettings | None:
@@ -153,20 +153,22 @@ def parse_pareto(tree: Tree, design: Design | None) -> ParetoSettings | None:
         raise tree.error("pareto", "needs a design section: the front trades its objective against one of its bounds")
     allowed = bound_names(design.constraints)
     two = p.get("levels") is None
-    bound, values = _sweep(tree, "pareto", p, allowed, DEFAULT_POINTS, best=two)
+    bound, values, points = _sweep(tree, "pareto", p, allowed, DEFAULT_POINTS, best=two)
     spacing = p.get("spacing", "even")
     if spacing not in SPACINGS:
         raise tree.error("pareto.spacing", f"must be one of {', '.join(SPACINGS)} (got {spacing!r})")
     if two:
-        points = int(p.get("points", DEFAULT_POINTS))
-        to_best = p["to"] == BEST
+        to_best = isinstance(p["to"], str) and p["to"].strip() == BEST
+        if (to_best or spacing == "adaptive") and bound == "total_mass":
+            raise tree.error("pareto.to" if to_best else "pareto.spacing",
+                             "total_mass is an equality: a front of it is evenly spaced between two given masses")
         if spacing == "adaptive" and not to_best:
             values = (values[0], values[-1])
         return ParetoSettings(bound, values, spacing=spacing, to_best=to_best, points=points)
     if spacing != "even":
         raise tree.error("pareto.spacing", "adaptive is for a front of two objectives (without levels)")
     levels = section(tree, p, "pareto.levels", _SWEEP_KEYS)
-    level_bound, level_values = _sweep(tree, "pareto.levels", levels, allowed, DEFAULT_LEVELS)
+    level_bound, level_values, _n = _sweep(tree, "pareto.levels", levels, allowed, DEFAULT_LEVELS)
     if level_bound == bound:
         raise tree.error("pareto.levels.bound", f"must differ from pareto.bound (both {bound}): the third objective "
                          "is another bound of the design problem")

@@ -109,6 +109,11 @@ class DesignNLP:
 #: Weight of the design problem's objective beside the bound in an anchor problem: among the
 #: designs that reach (nearly) the best value of the bounded quantity, the least objective.
 ANCHOR_TIE = 1e-3
+#: The anchor's objective counts t in this fraction of the config's bound (a few per cent of a bound
+#: is the range a front spans): t divided by the bound itself left IPOPT's barrier, summed over
+#: thousands of rows (a hand-force cap bounds every sample), so much heavier than the objective
+#: that a hand-force anchor crept for hundreds of iterations.
+ANCHOR_UNIT = 1e-2
 
 
 def settings_for_nlp(cfg: Config) -> SimSettings:
@@ -326,7 +331,7 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None, anchor
             raise SolveError(f"{anchor} is not a bound of the design problem")
         t_sym, t_start, _index = anchored
         sense = -1.0 if anchor.endswith("_min") else 1.0  # a minimum bound: the largest t
-        f = sense * t_sym / max(abs(t_start), 1e-9) + ANCHOR_TIE * f
+        f = sense * t_sym / (ANCHOR_UNIT * max(abs(t_start), 1e-9)) + ANCHOR_TIE * f
     x = ca.vertcat(z, *slacks)
     n_slack = int(x.numel()) - nv
     opts = {

@@ -297,7 +297,9 @@ def run_stage(pool, workers: int, calls: list) -> list:
 def pareto_front(cfg: Config, log=print) -> Front:
     """The front of ``cfg``'s objective against its ``pareto.bound`` (see the module docstring).
 
-    The front is two chains of warm starts, one from each end toward the middle: each chain
+    With ``pareto.to: best`` or ``spacing: adaptive`` the front is solved from its ends
+    (:func:`racketopt.optimize.pareto_adaptive.front_from_ends`). Otherwise it is two chains of
+    warm starts, one from each end toward the middle: each chain
     starts with a multi-start solve at its end of the sweep, which also guards the other half
     against a chain stuck on one branch of a non-convex front. With ``design.solver.workers``
     above 1 the two chains run in two processes; the points are the same either way. With a

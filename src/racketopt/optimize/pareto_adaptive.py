@@ -9,7 +9,8 @@ other local optima that no other point beats in both objectives enter the front 
 quantity before the fill (:func:`seed_nodes`): a branch the first end's multi-start found is
 not left to be found again.
 
-Round after round the :data:`ROUND` widest gaps are bisected: the width of a gap is the
+Round after round the :data:`ROUND` widest gaps are bisected (with ``to: best`` the first round
+solves the far end beside one bisection): the width of a gap is the
 distance between its two points with the objective and the quantity each scaled to the front's
 range, the quantity part counted over the unanswered values only. At the gap's middle value
 the design problem is solved (:func:`bisect_gap`):
@@ -144,13 +145,14 @@ def bisect_gap(cfg: Config, scale: float, spot_level: float, value: float, lower
     cell = {cfg.pareto.bound: value}
     problem = front_problem(cfg, scale, WARM_START)
     p_values = p_values_at(problem, cell)
-    runs = []
+    runs, mid = [], None
     if not upper_free and lower is not None and upper is not None:
         mid = warm_run(problem, between(lower, upper, weight), p_values)
         runs = [mid] if mid is not None and mid.objective <= upper.objective + 1e-9 * abs(upper.objective) else []
     if not runs:
         starts = (lower,) if upper_free else (lower, upper)
         runs = [r for r in (warm_run(problem, n, p_values) for n in starts if n is not None) if r is not None]
+        runs += [mid] if mid is not None else []  # a candidate still, after the runs from the neighbours
     if upper_free and upper is not None and (not runs or min(r.objective for r in runs) >= upper.objective):
         return "upper"
     if not runs and upper is not None:
@@ -184,12 +186,13 @@ def fill(cfg: Config, base: Baseline, ends: list[FrontPoint], stage, log=print, 
     sense = _sense(cfg.pareto.bound)
     far = sense * (pending[0] if pending is not None else ends[-1].bound)
     span = abs(far - sense * ends[0].bound) or 1.0
+    room_for_seeds = max(0, cfg.pareto.points - len(ends) - (pending is not None))
     nodes = sorted([*(node_of(p, sense, tol=MIN_GAP * span) for p in ends),
-                    *seed_nodes(cfg, list(seeds), ends, sense, far)], key=lambda n: n.lo)
+                    *seed_nodes(cfg, list(seeds), ends, sense, far)[:room_for_seeds]], key=lambda n: n.lo)
     solves = 0
-    while len(nodes) + (pending is not None) < cfg.pareto.points and solves < SOLVES_PER_POINT * cfg.pareto.points:
+    while pending is not None or (len(nodes) < cfg.pareto.points and solves < SOLVES_PER_POINT * cfg.pareto.points):
         room = cfg.pareto.points - len(nodes) - (pending is not None)
-        picks = _picks(nodes, span, min(room, ROUND - (pending is not None)))
+        picks = _picks(nodes, span, min(room, ROUND - (pending is not None))) if room > 0 else []
         if not picks and pending is None:
             break
         values = [sense * 0.5 * (nodes[i].hi + nodes[i + 1].lo) for i in picks]
@@ -237,9 +240,9 @@ def even_between(cfg: Config, base: Baseline, first: FrontPoint, last: FrontPoin
 
 
 def answered_text(node: Node, sense: float, bound: str) -> str:
-    """The note on a point that answers a stretch of the bound (empty for a point where it is active)."""
+    """The note on a free point, which answers a stretch of the bound (empty for a point where it is active)."""
     lo, hi = sorted((sense * node.lo, sense * node.hi))
-    if node.hi - node.lo <= 1e-9 * max(1.0, abs(node.hi)):
+    if not node.free or node.hi - node.lo <= 1e-9 * max(1.0, abs(node.hi)):
         return ""
     return f"the optimum for every {bound} from {lo:.6g} to {hi:.6g}"
 
@@ -265,7 +268,9 @@ def _nodes(cfg: Config, pool, workers: int, notes: list[str], log) -> tuple[Base
     note(value)
     if cfg.pareto.spacing == "adaptive":
         return base, fill(cfg, base, [first, last], stage, log, seeds[1:])
-    return base, [node_of(p, sense) for p in even_between(cfg, base, first, last, value, stage, log)]
+    span = abs(value - cfg.pareto.values[0]) or 1.0
+    return base, [node_of(p, sense, tol=MIN_GAP * span) for p in even_between(cfg, base, first, last, value, stage,
+                                                                              log)]
 
 
 def front_from_ends(cfg: Config, log=print) -> Front:

@@ -78,9 +78,10 @@ def point_from(cfg: Config, scale: float, spot_level: float, value: float, desig
     return None if run is None else _point(cfg, problem, spot_level, cell, run)
 
 
-def anchor_from(cfg: Config, scale: float, design: dict) -> tuple[float, dict] | None:
-    """The best value of the swept bound's quantity reached from ``design`` (:func:`anchor_run`)."""
-    return anchor_run(front_problem(cfg, scale, anchor=cfg.pareto.bound), design)
+def anchor_from(cfg: Config, scale: float, design: dict, start: float | None = None) -> tuple[float, dict] | None:
+    """The best value of the swept bound's quantity reached from ``design`` (:func:`anchor_run`; the anchor
+    variable from ``start``, the design's value of the quantity)."""
+    return anchor_run(front_problem(cfg, scale, anchor=cfg.pareto.bound), design, start)
 
 
 def first_end(cfg: Config, scale: float, spot_level: float, stage,
@@ -113,7 +114,8 @@ def best_value(cfg: Config, scale: float, seeds: list[FrontPoint], stage, log=pr
     sense = 1.0 if cfg.pareto.bound.endswith("_min") else -1.0  # a minimum bound: the most is best
     ranked = sorted(seeds, key=lambda p: -sense * p.quantity if p.quantity is not None else np.inf)
     picked = ranked[:ANCHOR_SEEDS]
-    reached = [r for r in stage([(anchor_from, (cfg, scale, p.run.design)) for p in picked]) if r is not None]
+    reached = [r for r in stage([(anchor_from, (cfg, scale, p.run.design, p.quantity)) for p in picked])
+               if r is not None]
     if not reached:
         return None
     best = max(reached, key=lambda r: sense * r[0])  # max keeps the first of equal values

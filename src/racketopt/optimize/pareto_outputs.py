@@ -159,6 +159,15 @@ def _labels(front: Front) -> dict:
     return labels
 
 
+def jumps_to(front: Front) -> list[bool]:
+    """Per point: its bound is not active (its verified quantity goes beyond the bound by more than 1e-3
+    of the front's range of it), so the front reaches it by a jump from another branch, not along one."""
+    q = [p.quantity for p in front.points if p.quantity is not None]
+    tol = 1e-3 * ((max(q) - min(q)) if len(q) > 1 else 1.0)
+    sign = 1.0 if front.better == "max" else -1.0
+    return [p.quantity is not None and sign * (p.quantity - p.bound) > tol for p in front.points]
+
+
 def _figures(front: Front, out: Path) -> None:
     from ..plots.pareto import designs_figure, front_figure  # matplotlib only when a figure is drawn
     from ..plots.pareto_grid import grid_designs_figure, grid_front_figure
@@ -181,7 +190,7 @@ def _figures(front: Front, out: Path) -> None:
                                  (front.baseline_quantity, front.baseline_objective), labels, slopes),
                     out / "front.png")
         save_figure(designs_figure(quantity, designs, status, f"{cfg.name}: the designs along the front",
-                                   labels["quantity"]), out / "designs.png")
+                                   labels["quantity"], jumps_to(front)), out / "designs.png")
         return
     level = [p.level for p in pts]
     slopes = ([p.bound for p in pts], [num(p.slope) for p in pts], [num(p.slope_fd) for p in pts],

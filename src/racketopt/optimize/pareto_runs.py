@@ -59,12 +59,13 @@ def front_problem(cfg, scale: float, options: dict | None = None, anchor: str | 
     (:func:`bound_multipliers`), so a front's points are the same on a problem built once per
     process as on one built afresh for each run; the build (about 0.2 s, and the verification's
     functions that a fresh build clears) is saved. Not for a ``robust`` objective, whose gradient
-    is itself a reverse sweep through the integrator: each of its runs gets a fresh problem
+    is itself a reverse sweep through the integrator, nor with an exact Hessian (second
+    derivatives by reverse sweeps): each of their runs gets a fresh problem
     (:func:`~racketopt.optimize.solver.fresh_problem`).
     """
     import pickle
 
-    if cfg.design.objective.name == "robust":  # its gradient is a reverse sweep through the integrator
+    if cfg.design.objective.name == "robust" or cfg.design.solver.hessian == "exact":  # reverse sweeps in the runs
         return fresh_problem(cfg, scale, options, anchor)
     key = (pickle.dumps(cfg), float(scale), tuple(sorted((options or {}).items())), anchor)
     if key not in _PROBLEMS:
@@ -123,8 +124,10 @@ def p_values_at(problem, cell: dict[str, float]) -> np.ndarray:
     return p_values
 
 
-def anchor_run(problem, design: dict) -> tuple[float, dict] | None:
-    """IPOPT on an anchor problem (``build_problem(..., anchor=bound)``) from ``design``.
+def anchor_run(problem, design: dict, start: float | None = None) -> tuple[float, dict] | None:
+    """IPOPT on an anchor problem (``build_problem(..., anchor=bound)``) from ``design``, the anchor
+    variable t starting at ``start`` (the design's value of the bounded quantity; default the
+    config's bound).
 
     Returns
     -------
@@ -133,8 +136,11 @@ def anchor_run(problem, design: dict) -> tuple[float, dict] | None:
         design there; None when IPOPT does not succeed.
     """
     z = z_of(problem, design)
+    x0 = np.r_[z, start_slacks(problem, z, problem.p_values)]
+    if start is not None:
+        x0[problem.anchor_index] = start
     try:
-        sol = problem.nlp_solver(x0=np.r_[z, start_slacks(problem, z, problem.p_values)], p=problem.p_values,
+        sol = problem.nlp_solver(x0=x0, p=problem.p_values,
                                  lbx=problem.lbx, ubx=problem.ubx, lbg=problem.lbg, ubg=problem.ubg)
     except RuntimeError:
         return None

@@ -119,7 +119,7 @@ def front_figure(quantity, objective, status, dominated, knee, baseline, labels:
     return fig
 
 
-def designs_figure(quantity, designs: dict, status, title: str, quantity_label: str) -> Figure:
+def designs_figure(quantity, designs: dict, status, title: str, quantity_label: str, jumps=None) -> Figure:
     """Small multiples: each design variable (scaled to its bounds) along the front.
 
     Parameters
@@ -129,18 +129,26 @@ def designs_figure(quantity, designs: dict, status, title: str, quantity_label: 
     designs : dict
         ``{label: (values, lower, upper)}`` per design variable, values per point.
     status : sequence of str
+    jumps : sequence of bool, optional
+        Per point: the front jumps to it from the point before (in the quantity's order), from
+        one branch to another with no design of the front between; that stretch is drawn dotted.
     """
     q = np.asarray(quantity, dtype=float)
     ok = np.array([s == "optimal" for s in status]) & np.isfinite(q)
+    jump = np.zeros(q.size, dtype=bool) if jumps is None else np.asarray(jumps, dtype=bool)
     n = len(designs)
     cols = min(3, n)
     rows = int(np.ceil(n / cols))
     fig = new_figure((3.6 * cols, 2.5 * rows + 0.6))
     axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
     order = np.argsort(q[ok])
+    x, across = q[ok][order], jump[ok][order]
     for ax, (label, (values, lo, hi)) in zip(axes, designs.items()):
-        v = np.asarray(values, dtype=float)
-        ax.plot(q[ok][order], v[ok][order], "-o", ms=3, color="C0")
+        v = np.asarray(values, dtype=float)[ok][order]
+        for i in range(1, x.size):  # solid along a branch, dashed across a jump
+            ax.plot(x[i - 1:i + 1], v[i - 1:i + 1], ls="--" if across[i] else "-", color="C0",
+                    alpha=0.45 if across[i] else 1.0, lw=1.2 if across[i] else 1.6)
+        ax.plot(x, v, "o", ms=3, color="C0")
         ax.axhline(lo, color="0.5", ls=":", lw=1)
         ax.axhline(hi, color="0.5", ls=":", lw=1)
         ax.set_title(label, fontsize=9)
@@ -149,6 +157,7 @@ def designs_figure(quantity, designs: dict, status, title: str, quantity_label: 
         ax.grid(alpha=0.3)
     for ax in axes[n:]:
         ax.set_visible(False)
-    fig.suptitle(title + "  (dotted: the variable's bounds)", fontsize=10)
+    fig.suptitle(title + "  (dotted: the variable's bounds" + ("; dashed: the front jumps between branches)"
+                                                              if np.any(across) else ")"), fontsize=10)
     fig.tight_layout()
     return fig
