@@ -21,6 +21,8 @@ Formulations (f = first peak-to-peak, A = its baseline scale):
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import casadi as ca
@@ -101,9 +103,10 @@ class DesignNLP:
     objective_unit_scale: float
     objective_function: ca.Function | None = None
     anchor_index: int | None = None
-    #: ``J(x, p)``: the derivatives of the constraints g by the bounds (the NLP parameters after the fixed
-    #: model parameters, in ``p_names`` order); constant, since every bound enters g linearly.
-    bound_jacobian: ca.Function | None = None
+    #: ``bound_jacobian()`` is the function ``J(x, p)``: the derivatives of the constraints g by the bounds
+    #: (the NLP parameters after the fixed model parameters, in ``p_names`` order), constant since every
+    #: bound enters g linearly; built on the first call. None when the problem has no bounds.
+    bound_jacobian: Callable[[], ca.Function] | None = None
 
 
 #: Weight of the design problem's objective beside the bound in an anchor problem: among the
@@ -353,7 +356,9 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None, anchor
     opts.update(options or {})
     solver = ca.nlpsol("design", "ipopt", {"x": x, "p": P, "f": f, "g": ca.vertcat(*g)}, opts)
     knobs = ca.vertcat(*p_syms[1:])
-    bound_jacobian = ca.Function("bound_jacobian", [x, P], [ca.jacobian(ca.vertcat(*g), knobs)]) \
+    G = ca.vertcat(*g)
+    # built when a front first asks (a solve's starts do not need it)
+    bound_jacobian = functools.cache(lambda: ca.Function("bound_jacobian", [x, P], [ca.jacobian(G, knobs)])) \
         if knobs.numel() else None
     init = ca.Function("init", [z, P], [ca.vertcat(*[ca.mmax(A_obj[j, :]) for j in range(n_obj)]),
                                         ca.vertcat(*[ca.mmin(A_obj[j, :]) for j in range(n_obj)]),

@@ -46,7 +46,7 @@ def bound_multipliers(problem, x, lam_g, lam_p) -> np.ndarray:
     lam_p = np.array(lam_p, dtype=float).ravel()
     if problem.bound_jacobian is None:
         return lam_p
-    J = np.asarray(problem.bound_jacobian(x, problem.p_values))
+    J = np.asarray(problem.bound_jacobian()(x, problem.p_values))
     lam_p[lam_p.size - J.shape[1]:] = -J.T @ np.asarray(lam_g, dtype=float).ravel()
     return lam_p
 
