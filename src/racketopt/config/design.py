@@ -276,6 +276,12 @@ def bound_quantity(name: str) -> tuple[str, str]:
     return stem, "max" if side == "min" else "min"
 
 
+def bound_sense(name: str) -> float:
+    """+1 for a bound whose quantity is better larger (a minimum bound: a larger value is tighter), -1 for
+    one whose quantity is better smaller (a maximum bound, the lead budget, the total mass)."""
+    return 1.0 if bound_quantity(name)[1] == "max" else -1.0
+
+
 def with_bound(constraints: Constraints, name: str, value: float) -> Constraints:
     """The constraints with one bound (a name of :func:`bound_names`) set to ``value``."""
     if name not in bound_names(constraints):

@@ -29,7 +29,7 @@ import casadi as ca
 import numpy as np
 
 from ..config.customise import customised, is_customisation, lead_positions, variable_baseline
-from ..config.design import reference_point
+from ..config.design import bound_sense, reference_point
 from ..config.params import PARAM_NAMES
 from ..config.schema import Config
 from ..config.settings import SimSettings
@@ -333,8 +333,7 @@ def build_problem(cfg: Config, scale: float, options: dict | None = None, anchor
         if not anchored:
             raise SolveError(f"{anchor} is not a bound of the design problem")
         t_sym, t_start, _index = anchored
-        sense = -1.0 if anchor.endswith("_min") else 1.0  # a minimum bound: the largest t
-        f = sense * t_sym / (ANCHOR_UNIT * max(abs(t_start), 1e-9)) + ANCHOR_TIE * f
+        f = -bound_sense(anchor) * t_sym / (ANCHOR_UNIT * max(abs(t_start), 1e-9)) + ANCHOR_TIE * f
     x = ca.vertcat(z, *slacks)
     n_slack = int(x.numel()) - nv
     opts = {

@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config.design import bound_quantity, objective_unit
+from ..config.design import bound_quantity, bound_sense, objective_unit
 from ..config.schema import Config
 from .pareto import Baseline, Front, FrontPoint, _point, baseline_of, chains, extend_chains, point_text, run_stage, solve_chain
 from .pareto_ends import anchored_end, far_end, first_end, same_design
@@ -70,11 +70,6 @@ class Node:
     #: The point's own bound is not active: its design is the optimum of its branch for every looser bound
     #: down to its gap (a warm start from it at a looser bound stays there).
     free: bool = False
-
-
-def _sense(bound: str) -> float:
-    """+1 for a minimum bound (a larger value is tighter), -1 for a maximum bound."""
-    return 1.0 if bound_quantity(bound)[1] == "max" else -1.0
 
 
 def node_of(point: FrontPoint, sense: float, upper: float = math.inf, tol: float = 0.0) -> Node:
@@ -167,11 +162,11 @@ def bisect_gap(cfg: Config, scale: float, spot_level: float, value: float, lower
     return _point(cfg, problem, spot_level, cell, best)
 
 
-def _picks(nodes: list[Node], span: float, room: int) -> list[int]:
-    """The gaps (index of the lower node) to bisect this round, widest first."""
+def _picks(nodes: list[Node], span: float, n: int) -> list[int]:
+    """The ``n`` widest gaps (index of the lower node), widest first."""
     widths = gap_widths(nodes, span)
     order = [int(i) for i in np.argsort(-widths, kind="stable") if widths[i] > 0]
-    return order[:min(ROUND, room)]
+    return order[:max(n, 0)]
 
 
 def fill(cfg: Config, base: Baseline, ends: list[FrontPoint], stage, log=print, seeds: list[FrontPoint] = (),
@@ -183,7 +178,7 @@ def fill(cfg: Config, base: Baseline, ends: list[FrontPoint], stage, log=print, 
     alone, and the call that solves the far end's point (None when it fails) runs in the first round
     beside a bisection of the widest gap between the points known already.
     """
-    sense = _sense(cfg.pareto.bound)
+    sense = bound_sense(cfg.pareto.bound)
     far = sense * (pending[0] if pending is not None else ends[-1].bound)
     span = abs(far - sense * ends[0].bound) or 1.0
     room_for_seeds = max(0, cfg.pareto.points - len(ends) - (pending is not None))
@@ -192,7 +187,7 @@ def fill(cfg: Config, base: Baseline, ends: list[FrontPoint], stage, log=print, 
     solves = 0
     while pending is not None or (len(nodes) < cfg.pareto.points and solves < SOLVES_PER_POINT * cfg.pareto.points):
         room = cfg.pareto.points - len(nodes) - (pending is not None)
-        picks = _picks(nodes, span, min(room, ROUND - (pending is not None))) if room > 0 else []
+        picks = _picks(nodes, span, min(room, ROUND - (pending is not None)))
         if not picks and pending is None:
             break
         values = [sense * 0.5 * (nodes[i].hi + nodes[i + 1].lo) for i in picks]
@@ -252,7 +247,7 @@ def _nodes(cfg: Config, pool, workers: int, notes: list[str], log) -> tuple[Base
     def stage(calls):
         return run_stage(pool, workers, calls)
 
-    bound, sense = cfg.pareto.bound, _sense(cfg.pareto.bound)
+    bound, sense = cfg.pareto.bound, bound_sense(cfg.pareto.bound)
     base = baseline_of(cfg)  # while the worker processes start
     first, seeds = first_end(cfg, base.scale, base.spot_level, stage, log)
 
@@ -279,7 +274,7 @@ def front_from_ends(cfg: Config, log=print) -> Front:
     t0 = time.perf_counter()
     bound = cfg.pareto.bound
     record_name, better = bound_quantity(bound)
-    sense = _sense(bound)
+    sense = bound_sense(bound)
     workers = worker_count(cfg.design.solver.workers, max(cfg.design.solver.starts, ROUND))
     log(f"  {cfg.pareto.points} points" + (" placed along the front" if cfg.pareto.spacing == "adaptive" else "")
         + (f" on {workers} processes" if workers > 1 else ""))

@@ -22,14 +22,13 @@ built problem per process (:func:`racketopt.optimize.pareto_runs.front_problem`)
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
+from ..config.design import bound_sense
 from ..config.schema import Config
 from .pareto import FrontPoint, _point
 from .pareto_runs import anchor_run, cold_run, front_problem, p_values_at, z_of
-from .solver import starting_points
+from .solver import first_start, starting_points
 
 #: Where a front that ends at the best value of its quantity (``to: best``) ends: this fraction of
 #: the sweep's length inside the anchor's value, so that the bound leaves the design some room.
@@ -72,10 +71,7 @@ def screened_at(cfg: Config, scale: float, value: float) -> np.ndarray:
 
 def point_from(cfg: Config, scale: float, spot_level: float, value: float, design: dict) -> FrontPoint | None:
     """The verified front point at ``value``, IPOPT started from ``design`` (None: it failed)."""
-    problem = front_problem(cfg, scale)
-    cell = {cfg.pareto.bound: value}
-    run = cold_run(problem, z_of(problem, design), p_values_at(problem, cell), 0)
-    return None if run is None else _point(cfg, problem, spot_level, cell, run)
+    return start_here(cfg, scale, spot_level, value, z_of(front_problem(cfg, scale), design), 0)
 
 
 def anchor_from(cfg: Config, scale: float, design: dict, start: float | None = None) -> tuple[float, dict] | None:
@@ -93,12 +89,10 @@ def first_end(cfg: Config, scale: float, spot_level: float, stage,
     process or shared with worker processes).
     """
     value = cfg.pareto.values[0]
-    first_start = starting_points(dataclasses.replace(cfg, design=dataclasses.replace(
-        cfg.design, solver=dataclasses.replace(cfg.design.solver, starts=1))))[0]  # the baseline (or given) start
     # the screen runs beside the first start (which needs none), the other starts after it; the first start
     # is the last call, which this process takes while a worker process (perhaps still starting) screens
     starts, first = stage([(screened_at, (cfg, scale, value)),
-                           (start_here, (cfg, scale, spot_level, value, first_start, 0))])
+                           (start_here, (cfg, scale, spot_level, value, first_start(cfg), 0))])
     points = [first, *stage([(start_here, (cfg, scale, spot_level, value, z0, i))
                              for i, z0 in enumerate(starts) if i > 0])]
     seeds = distinct_points(cfg, points)
@@ -111,7 +105,7 @@ def first_end(cfg: Config, scale: float, spot_level: float, stage,
 def best_value(cfg: Config, scale: float, seeds: list[FrontPoint], stage, log=print) -> tuple[float, dict] | None:
     """The anchor: the best value of the swept bound's quantity from the :data:`ANCHOR_SEEDS` seeds that have the
     most of it (verified), and the design that reaches it."""
-    sense = 1.0 if cfg.pareto.bound.endswith("_min") else -1.0  # a minimum bound: the most is best
+    sense = bound_sense(cfg.pareto.bound)
     ranked = sorted(seeds, key=lambda p: -sense * p.quantity if p.quantity is not None else np.inf)
     picked = ranked[:ANCHOR_SEEDS]
     reached = [r for r in stage([(anchor_from, (cfg, scale, p.run.design, p.quantity)) for p in picked])

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..config.design import bound_sense
 from ..io.files import write_csv, write_json
 from ..io.record import provenance
 from ..units import unit_of
@@ -90,8 +91,9 @@ def method_of(s) -> str:
         return METHOD
     anchor = (" (to: best: the anchor, the best value of the bounded quantity reached from any seed with every other "
               f"constraint held, the sweep ending {ANCHOR_MARGIN:g} of its length inside it)" if s.to_best else "")
-    spacing = ("bisect the widest gaps along the front (objective and quantity scaled to the front's range), each "
-               "warm-started from both neighbours, the better kept" if s.spacing == "adaptive" else
+    spacing = ("bisect the widest gaps along the front (objective and quantity scaled to the front's range), "
+               "warm-started between the two neighbours or from each (none from a neighbour whose bound is not "
+               "active), the better kept" if s.spacing == "adaptive" else
                "evenly spaced: two chains of warm starts from the two ends, carried across the middle where better")
     return METHOD_ENDS.format(anchor=anchor, spacing=spacing)
 
@@ -164,7 +166,7 @@ def jumps_to(front: Front) -> list[bool]:
     of the front's range of it), so the front reaches it by a jump from another branch, not along one."""
     q = [p.quantity for p in front.points if p.quantity is not None]
     tol = 1e-3 * ((max(q) - min(q)) if len(q) > 1 else 1.0)
-    sign = 1.0 if front.better == "max" else -1.0
+    sign = bound_sense(front.bound)
     return [p.quantity is not None and sign * (p.quantity - p.bound) > tol for p in front.points]
 
 

@@ -6,6 +6,7 @@ process can start from a point solved in another.
 
 from __future__ import annotations
 
+import pickle
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,8 +64,6 @@ def front_problem(cfg, scale: float, options: dict | None = None, anchor: str | 
     derivatives by reverse sweeps): each of their runs gets a fresh problem
     (:func:`~racketopt.optimize.solver.fresh_problem`).
     """
-    import pickle
-
     if cfg.design.objective.name == "robust" or cfg.design.solver.hessian == "exact":  # reverse sweeps in the runs
         return fresh_problem(cfg, scale, options, anchor)
     key = (pickle.dumps(cfg), float(scale), tuple(sorted((options or {}).items())), anchor)

@@ -136,6 +136,15 @@ def _verify_or_none(cfg: Config, params: Params, level=None, values=None) -> tup
         return None, str(exc)
 
 
+def first_start(cfg: Config) -> np.ndarray:
+    """The first start in scaled variables: each variable's given start, else its baseline (clipped to its bounds)."""
+    first = []
+    for v in cfg.design.variables:
+        value = v.start if v.start is not None else min(max(variable_baseline(cfg, v.name), v.lower), v.upper)
+        first.append((value - v.lower) / (v.upper - v.lower))
+    return np.asarray(first, dtype=float)
+
+
 def starting_points(cfg: Config, problem: DesignNLP | None = None, p_values=None, log=None,
                     scale: float | None = None) -> np.ndarray:
     """Seeded, reproducible starts in scaled variables: the baseline (or given starts) first.
@@ -163,10 +172,7 @@ def starting_points(cfg: Config, problem: DesignNLP | None = None, p_values=None
         ``(design.solver.starts, number of variables)``.
     """
     d = cfg.design
-    first = []
-    for v in d.variables:
-        value = v.start if v.start is not None else min(max(variable_baseline(cfg, v.name), v.lower), v.upper)
-        first.append((value - v.lower) / (v.upper - v.lower))
+    first = first_start(cfg)
     if d.solver.screen == 0 or d.solver.starts == 1:
         return random_starts(first, d.solver.starts, d.solver.seed)
     if problem is None:
