@@ -33,7 +33,7 @@ def test_dask_local_cluster(tmp_path, capsys, write_study, read_csv, small_sweep
         with distributed.Client(cluster) as client:
             result = batch.run_study(study, tmp_path / "api", executor=client.get_executor(), progress=False,
                                      log=lambda *a: None)
-            workers = {json.loads(x)["worker"] for x in (tmp_path / "api" / "results.jsonl").read_text().split()}
+            workers = {json.loads(x)["worker"] for x in (tmp_path / "api" / "results.jsonl").read_text().splitlines()}
     assert result.complete and not result.failed
     assert all(str(os.getpid()) not in w for w in workers)  # the cases ran in the cluster's processes
     expected = read_csv(tmp_path / "inline" / "results.csv")

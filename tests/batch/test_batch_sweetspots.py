@@ -76,3 +76,43 @@ design:
 """)
     with pytest.raises(Exception, match="shock_spot"):
         batch.load_study(path)
+
+
+def test_results_csv_carries_each_caveated_number_s_caveat_beside_it(tmp_path, write_study, read_csv):
+    """Issue 22, item 8: the paper formulation's power (docs/racket.md, section 7) is not physical;
+    results.csv says so in a column beside the number, and leaves the uncaveated numbers bare."""
+    from racketopt.config.caveats import PAPER_POWER
+
+    path = write_study(tmp_path, """
+name: spots_caveat
+base: BASE
+run: sweep
+changes: {sweep.points: 21, model.formulation: paper}
+outputs: [sweet_spot, power_sweet_spot, max_rebound_speed]
+design:
+  grid:
+    k3: [4.0e+4, 6.0e+4]
+""")
+    batch.run_study(batch.load_study(path), tmp_path / "out", progress=False, log=lambda *a: None)
+    rows = read_csv(tmp_path / "out" / "results.csv")
+    columns = list(rows[0])
+    for name in ("power_sweet_spot", "max_rebound_speed"):
+        assert columns[columns.index(name) + 1] == f"{name}_caveat"
+        assert all(r[f"{name}_caveat"] == PAPER_POWER for r in rows)
+    assert "sweet_spot_caveat" not in columns  # the paper's rod, no frame: its vibration spot has none
+
+
+def test_sweep_outputs_on_a_real_frame_carry_the_frame_caveat_and_off_the_strings(pure_drive_yaml):
+    from racketopt.config.caveats import FRAME_CAVEATS, with_caveats
+
+    cfg = loads(pure_drive_yaml() + "sweep: {points: 21}\n", "pure_drive.yaml")
+    out = with_caveats(cfg, compute_outputs(cfg, "sweep", ["sweet_spot", "shock_sweet_spot"]))
+    assert out["sweet_spot_caveat"] == FRAME_CAVEATS["vibration"]
+    tip_cm = out["sweet_spot_from_tip_cm"]
+    assert tip_cm > 27  # the lumped model's vibration spot lies in the throat on a real frame (docs/racket.md §8)
+    assert 1.0 < tip_cm < 33.6  # on the strings (docs/racket.md section 1: a 100 in^2 face spans 1.0-33.6 cm)
+    assert out["sweet_spot_from_tip_cm_caveat"] == FRAME_CAVEATS["vibration"]
+    off = with_caveats(cfg, {"power_sweet_spot_from_tip_cm": 40.0})["power_sweet_spot_from_tip_cm_caveat"]
+    assert off.startswith("off the strings: 40.0 cm from the tip") and off.endswith(FRAME_CAVEATS["power"])
+    assert out["shock_sweet_spot_caveat"] == FRAME_CAVEATS["shock"]
+    assert "width_caveat" in out and "min_hand_force_peak_caveat" in out

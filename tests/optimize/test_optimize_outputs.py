@@ -98,3 +98,37 @@ def test_with_racket_section_sweet_spots_in_cm_from_the_tip(racket_solve):
     assert sheet["geometry"] == "racket section"
     assert sheet["mass_g"] == pytest.approx(318.0)  # k2, k3 moved: the rigid body did not
     assert sheet["sweet_spots"]["vibration"]["from_tip_cm"] == pytest.approx(ss["optimum_from_tip_cm"])
+
+
+@pytest.mark.parametrize("formulation", ["paper", "reciprocal"])
+def test_a_power_constraint_on_paper_carries_its_caveat_in_the_table_and_result_json(formulation):
+    """Issue 22, item 8: a rebound-speed bound on the paper formulation is a bound on a number the
+    docs call not physical (docs/racket.md, section 7): the constraint table and result.json say so."""
+    from racketopt.config.caveats import PAPER_POWER
+    from racketopt.optimize.outputs import summary_table
+    from racketopt.optimize.recipe_text import verdict_lines
+    from racketopt.optimize.solver import SolveResult
+    from racketopt.optimize.verification import verify
+
+    cfg = from_dict({"name": "floor", "model": {"formulation": formulation, "contact": "unilateral"},
+                     "sweep": {"points": 21},
+                     "design": {"variables": {"k3": [3.0e4, 1.2e5]}, "objective": {"name": "min_peak", "p": 0.125},
+                                "constraints": {"rebound_speed": {"min": 5.0}, "hand_force": {"max": 1.0e4}}}})
+    checked = verify(cfg, cfg.params)
+    by_name = {c["name"]: c for c in checked.constraints}
+    result = SolveResult("optimal", "a verified baseline", cfg, cfg.params, cfg.params, checked, checked, [], 0.0, 0, 0.0)
+    table = summary_table(result)
+    row = next(line for line in table.splitlines() if line.startswith("rebound_speed "))
+    if formulation == "paper":
+        assert by_name["rebound_speed"]["caveat"] == PAPER_POWER
+        assert row.endswith("not physical (paper)") and PAPER_POWER in table
+        assert by_name["hand_force"]["caveat"] is None  # the shock on the paper's rod has no caveat
+        verdict = "\n".join(verdict_lines("min_peak", 1.0, 1.0, 1.0, "rad/s^2", checked.constraints))
+        assert "rebound_speed: 19.96" in verdict and "holds; caveat: not physical (paper)" in verdict
+        assert verdict.count(PAPER_POWER) == 1  # recipe.md: the text in full, once
+    else:
+        assert by_name["rebound_speed"]["caveat"] is None and "caveat" not in table
+    from racketopt.io import plain
+
+    written = {c["name"]: c for c in json.loads(json.dumps(plain(result.as_dict())))["constraints"]}
+    assert written["rebound_speed"]["caveat"] == by_name["rebound_speed"]["caveat"]  # result.json: beside the value

@@ -20,6 +20,7 @@ from collections.abc import Sequence
 from ..analysis import curve_for_config, impact_summary
 from ..analysis.sweetspots import three_sweet_spots
 from ..config import Config, from_dict
+from ..config.caveats import with_caveats
 from ..io import plain
 from ..optimize import solve
 from ..simulation import simulate
@@ -177,6 +178,7 @@ def run_case(task: dict) -> dict:
         try:
             cfg = _base_config(task["base"]).with_changes(task["changes"])
             outputs = _select(compute_outputs(cfg, task["run"], task.get("outputs")), task.get("outputs"), task["run"])
+            outputs = with_caveats(cfg, outputs)  # each caveated number's text beside it (results.csv)
         except Exception as exc:  # noqa: BLE001 - a failing case is recorded, the study goes on
             status, error, tb = "failed", _error_text(exc), traceback.format_exc(limit=6)
     record = {"case_id": case["id"], "index": case["index"], "inputs": case["inputs"], "status": status,

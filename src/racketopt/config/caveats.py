@@ -19,6 +19,8 @@ or :func:`quantity_caveat` and shows the text beside the number, or leaves the n
 
 from __future__ import annotations
 
+import re
+
 from .racket import FRAME_AT_TIP, face_centre_from_tip
 
 #: The kinds of number a caveat belongs to: the three measures (and their sweet spots).
@@ -68,6 +70,98 @@ def caveats(cfg) -> dict[str, str]:
     out = dict(FRAME_CAVEATS) if cfg.racket is not None else {}
     if cfg.spec.formulation == "paper":
         out["power"] = PAPER_POWER
+    return out
+
+
+#: Patterns of output and constraint names whose kind is in the name (batch columns, solve constraints):
+#: ``sweet_spot_window_2_power``, ``robust_1_rebound_speed``, ``shock_sweet_spot_from_tip_cm``, ...
+_NAME_KINDS = (
+    (re.compile(r"sweet_spot_window_\d+_(vibration|shock|power)"), lambda m: m.group(1)),
+    (re.compile(r"robust_\d+_(\w+)"), lambda m: QUANTITY_KIND.get(m.group(1))),
+    (re.compile(r"(shock|power)_sweet_spot(_location|_from_tip_cm)?"), lambda m: m.group(1)),
+    (re.compile(r"sweet_spot(_location|_from_tip_cm|_baseline|_optimum|_target)?"), lambda m: "vibration"),
+    (re.compile(r"(min_peak_to_peak|alpha_(max|min)|t_alpha_(max|min)|width(_level|_baseline|_optimum)?|level"
+                r"|interval_(low|high)|clipped_(low|high))"),
+     lambda m: "vibration"),
+    (re.compile(r"min_hand_force_peak|hand_force(_peak)?"), lambda m: "shock"),
+    (re.compile(r"max_rebound_speed|rebound_speed|e_apparent"), lambda m: "power"),
+)
+
+
+def objective_kind(cfg) -> str | None:
+    """The kind of number (:data:`KINDS`) a design problem's objective is, or None without a lumped design."""
+    design = getattr(cfg, "design", None)
+    if design is None:
+        return None
+    o = design.objective
+    if o.name == "robust":
+        return QUANTITY_KIND.get(o.robust.quantity)
+    if o.name == "place_sweet_spot":
+        return o.kind
+    return QUANTITY_KIND.get(o.name, "vibration")
+
+
+def kind_of(name: str, cfg=None) -> str | None:
+    """The kind (:data:`KINDS`) of an output or constraint by its name, or None for numbers of no kind.
+
+    Parameters
+    ----------
+    name : str
+        A quantity (:data:`QUANTITY_KIND`), a study output (``power_sweet_spot_from_tip_cm``,
+        ``constraint_rebound_speed``, ``objective_optimum``) or a verified constraint
+        (``e_apparent``, ``sweet_spot_window_1_shock``, ``robust_2_hand_force_peak``).
+        Rigid-body numbers, parameters and the spec sheet (``optimum_k1``, ``spec_balance_cm``,
+        ``frequency_mode_1``, ``total_mass``) have none.
+    cfg : Config, optional
+        For ``objective_*``: the design problem whose objective it is.
+    """
+    bare = name.removeprefix("constraint_")
+    if bare in QUANTITY_KIND:
+        return QUANTITY_KIND[bare]
+    if bare in ("objective_baseline", "objective_optimum"):
+        return None if cfg is None else objective_kind(cfg)
+    for pattern, kind in _NAME_KINDS:
+        m = pattern.fullmatch(bare)
+        if m:
+            return kind(m)
+    return None
+
+
+def output_caveats(cfg, outputs) -> dict[str, str]:
+    """The caveat of each output of a config that has one: ``{name: text}``.
+
+    Parameters
+    ----------
+    cfg : Config
+    outputs : mapping
+        Output name -> value. A sweet spot in cm from the tip (``*sweet_spot_from_tip_cm``) is
+        also flagged off the strings (:func:`spot_caveat`).
+
+    Returns
+    -------
+    dict
+        The batch's results.csv carries each as a column ``<name>_caveat`` beside the number.
+    """
+    out = {}
+    for name, value in outputs.items():
+        kind = kind_of(name, cfg)
+        if kind and name.endswith("sweet_spot_from_tip_cm"):
+            text = spot_caveat(cfg, kind, value if isinstance(value, (int, float)) else None)
+        else:
+            text = caveats(cfg).get(kind or "")
+        if text:
+            out[name] = text
+    return out
+
+
+def with_caveats(cfg, outputs: dict) -> dict:
+    """``outputs`` with a ``<name>_caveat`` entry right after each number that has a caveat."""
+    texts = output_caveats(cfg, outputs)
+    out = {}
+    for name, value in outputs.items():
+        out[name] = value
+        if name in texts:
+            out[f"{name}_caveat"] = texts[name]
     return out
 
 

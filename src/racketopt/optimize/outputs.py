@@ -9,6 +9,7 @@ from ..config.schema import Config
 from ..errors import Interrupted
 from ..io.files import write_columns, write_json, write_text
 from ..io.record import provenance
+from ..config.caveats import caveats, objective_kind, tag
 from ..config.customise import variable_baseline
 from ..config.design import objective_unit
 from ..config.derived import config_text, derived_config
@@ -44,17 +45,24 @@ def summary_table(result: SolveResult) -> str:
               f"{'min peak-to-peak':<24}{bv.sweet_spot.min_peak_to_peak:>14.6g}{ov.sweet_spot.min_peak_to_peak:>14.6g}",
               f"{'width [m] at L':<24}{bv.sweet_spot.width:>14.4f}{ov.sweet_spot.width:>14.4f}",
               f"  (L = {bv.sweet_spot.level:,.0f} rad/s^2 for both: the baseline's width level)"]
+    objective_caveat = caveats(result.cfg).get(objective_kind(result.cfg) or "")
+    if objective_caveat:
+        lines.append(f"  objective and sweet spot caveat ({tag(objective_caveat)}): {objective_caveat}")
     if d.objective.name == "place_sweet_spot":
         lines.append(f"{'target p* [m]':<24}{'':>14}{d.objective.p:>+14.4f}")
         lines += _from_tip_row(result.cfg, None, d.objective.p)
     others = [c for c in ov.constraints if not c["name"].startswith("bounds_")]
     if others:
-        lines += ["", f"{'constraint':<24}{'value':>12}{'bound':>20}  holds  active"]
+        caveated = any(c.get("caveat") for c in others)
+        lines += ["", f"{'constraint':<24}{'value':>12}{'bound':>20}  holds  active" + ("  caveat" if caveated else "")]
         for c in others:
             bound = f"[{'' if c['lower'] is None else format(c['lower'], '.6g')}, " \
                     f"{'' if c['upper'] is None else format(c['upper'], '.6g')}]"
-            lines.append(f"{c['name']:<24}{c['value']:>12.6g}{bound:>20}  {'yes' if c['holds'] else 'NO':<5}  "
-                         f"{'yes' if c['active'] else ''}")
+            row = (f"{c['name']:<24}{c['value']:>12.6g}{bound:>20}  {'yes' if c['holds'] else 'NO':<5}  "
+                   f"{'yes' if c['active'] else '':<6}")
+            lines.append((row + "  " + tag(c.get("caveat"))).rstrip() if caveated else row.rstrip())
+        notes = dict.fromkeys(part for c in others for part in (c.get("caveat") or "").split(" | ") if part)
+        lines += [f"  caveat ({tag(text)}): {text}" for text in notes]
     at_bound = [c["name"][7:] for c in ov.constraints if c["name"].startswith("bounds_") and c["active"]]
     if at_bound:
         lines.append(f"variables at a bound: {', '.join(at_bound)}")

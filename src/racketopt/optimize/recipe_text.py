@@ -148,8 +148,11 @@ def verdict_lines(objective_name: str, baseline: float | None, continuous: float
                      "is the best design, or that the solver's answer can be trusted.")
     for c in constraints:
         if not c["name"].startswith("bounds_"):
+            caveat = f"; caveat: {tag(c['caveat'])}" if c.get("caveat") else ""
             lines.append(f"- {c['name']}: {fmt(c['value'], 6)} {c['unit']} (bound {bound_text(c)}) "
-                         f"{'holds' if c['holds'] else 'VIOLATED'}")
+                         f"{'holds' if c['holds'] else 'VIOLATED'}{caveat}")
+    texts = dict.fromkeys(c["caveat"] for c in constraints if c.get("caveat") and not c["name"].startswith("bounds_"))
+    lines += ([""] if texts else []) + [f"Caveat ({tag(text)}): {text}" for text in texts]
     return lines
 
 

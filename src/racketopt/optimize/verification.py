@@ -14,6 +14,7 @@ from ..config.design import ROBUST_UNITS, reference_point
 from ..config.racket import POINT, SWING_AXIS, free_frequencies, mass_properties
 from ..config.spec_quantities import SPEC_QUANTITIES
 from ..config.params import Params
+from ..config.caveats import output_caveats
 from ..config.schema import Config
 from ..simulation.impacts import simulate_many
 from .nlp import narrow
@@ -145,7 +146,8 @@ def verify(cfg: Config, params: Params, level: float | None = None, values: dict
             (hi is not None and abs(value - hi) <= ACTIVE_RTOL * scale)
         bound = lo if hi is None else hi if lo is None else (lo if lo == hi else [lo, hi])
         constraints.append({"name": name, "value": value, "bound": bound, "lower": lo, "upper": hi, "unit": unit,
-                            "holds": bool(ok), "active": bool(active)})
+                            "holds": bool(ok), "active": bool(active),
+                            "caveat": output_caveats(cfg, {name: value}).get(name)})
 
     for v in d.variables:
         record(f"bounds_{v.name}", value_of(v.name), v.lower, v.upper, "")
