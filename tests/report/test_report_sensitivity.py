@@ -275,3 +275,15 @@ def test_report_of_a_failed_solve_says_so(solved, tmp_path, capsys):
     capsys.readouterr()
     _page, md = check_folder(out, {"baseline", "optimum"})
     assert "status failed" in md and "post-optimal sensitivities need an optimum" in md
+
+
+def test_the_constraint_table_tags_a_bound_on_paper_power(solved):
+    """Issue 22, item 8: wide_sweetspot's rebound floor is a bound on the paper formulation's power,
+    which docs/racket.md section 7 calls not physical; the report's constraint table says so."""
+    from racketopt.config.caveats import PAPER_POWER
+
+    md = (solved("wide_sweetspot") / "report.md").read_text(encoding="utf-8")
+    rows = {r[0]: r for r in md_table_after(md, "### Constraints")}
+    assert rows["rebound_speed"][-1] == "not physical (paper)"
+    assert rows["total_mass"][-1] == ""  # a rigid-body number: no caveat
+    assert PAPER_POWER in md

@@ -232,8 +232,14 @@ def _design_tables(rep: Report, analysis: Analysis):
                 co = cons_o[name]
                 r += [fmt(co["value"]), fmt(co["holds"]), "active" if co["active"] else ""]
             crow.append(r)
+        caveated = {c["caveat"]: None for c in cons_b.values() if c.get("caveat")}  # its kind's, once each
+        if caveated:
+            crow = [r + [tag(cons_b[r[0]].get("caveat"))] for r in crow]
         rep.table(["constraint", "unit", "bound", "baseline value", "holds"]
-                  + (["optimum value", "holds", "active at the optimum"] if o else []), crow)
+                  + (["optimum value", "holds", "active at the optimum"] if o else [])
+                  + (["caveat"] if caveated else []), crow)
+        for text in caveated:
+            rep.note(f"Caveat ({tag(text)}): {text}")
     if o:
         active = [c["name"] for c in o.verified.constraints if c["active"] and not c["name"].startswith("bounds_")]
         at_bound = [c["name"][7:] for c in o.verified.constraints if c["name"].startswith("bounds_") and c["active"]]
