@@ -114,3 +114,18 @@ def test_a_bad_spec_sheet_entry_says_so_beside_its_box_and_is_not_applied():
     assert session.current_views.sweet_spot == before
     entry.value = "325"
     assert note.text == "" and entry.title == label
+
+
+def test_the_solve_note_reads_at_the_bench_s_resolution_with_its_unit():
+    """Issue 22, item 14: the explorer's solve note said 9641.8 (five significant figures, no unit)."""
+    from racketopt.app.page import solve_note
+    from racketopt.config import load
+    from racketopt.optimize.solver import SolveResult
+    from racketopt.optimize.verification import Verified
+
+    cfg = load(ROOT / "configs" / "wide_sweetspot.yaml")
+    result = SolveResult("optimal", "", cfg, cfg.params, cfg.params, Verified(11956.7, [], None, [], True),
+                         Verified(9641.8, [], None, [], True), [], 0.0, 0, 0.0)
+    assert solve_note(result) == "optimal: objective 9,642 rad/s² (baseline 11,957 rad/s²)"
+    failed = SolveResult("failed", "", cfg, cfg.params, cfg.params, None, None, [], 0.0, 0, 0.0)
+    assert solve_note(failed) == "failed: objective – (baseline –)"

@@ -17,11 +17,12 @@ from bokeh.models import (Button, Checkbox, ColumnDataSource, CustomJS, Div, Ran
                           TapTool, TextInput)
 from bokeh.plotting import figure
 
+from ..config.design import objective_unit
 from ..config.params import PARAM_NAMES
 from ..config.racket import DETERMINED
 from ..config.caveats import tag
 from ..config.spec import CONTACTS, FORMULATIONS
-from ..units import bench_value, fmt
+from ..units import bench_value
 from ..config.customise import LEAD_PREFIX, TENSION, lead_positions
 from .sources import SHOCK_TAB, SPECTRUM_TAB, SPOT_TAB, shock_tab, spectrum_tab, spot_tab
 from .session import LEAD_RANGE_G, RANGES, TENSION_RANGE_LB, ExplorerSession, Views, parameter_label
@@ -445,8 +446,18 @@ class ExplorerPage:
             return
         values = dict(result.values)
         ok, message = self.session.load_design(values)
-        self.solve_note.text = (f"{result.status}: objective {fmt(result.optimum_verified.objective if result.optimum_verified else None, 5)}"
-                                f" (baseline {fmt(result.baseline_verified.objective if result.baseline_verified else None, 5)}); "
-                                + ("optimum loaded into the knobs" if ok else message))
+        self.solve_note.text = solve_note(result) + "; " + ("optimum loaded into the knobs" if ok else message)
         if ok:
             self.refresh()
+
+
+def solve_note(result) -> str:
+    """The explorer's line on a finished solve: its status and verified objective at the bench's
+    resolution with its unit (``optimal: objective 9,642 rad/s² (baseline 11,957 rad/s²)``)."""
+    unit = objective_unit(result.cfg.design.objective).replace("^2", "²")
+
+    def value(verified):
+        return "–" if verified is None else f"{bench_value(verified.objective, unit)} {unit}".rstrip()
+
+    return f"{result.status}: objective {value(result.optimum_verified)} (baseline {value(result.baseline_verified)})"
+
