@@ -229,9 +229,11 @@ def test_a_target_with_no_tolerance_is_met_to_the_solvers_accuracy_and_gives_no_
     assert sw == pytest.approx(324, rel=TARGET_RTOL)  # met to the solver's accuracy
     path = tmp_path / "t.yaml"
     path.write_text(text)
-    assert main(["solve", str(path), "--out", str(tmp_path / "out")]) == 0
-    printed = capsys.readouterr().out
+    assert main(["solve", str(path), "--out", str(tmp_path / "out")]) == 3  # nothing to build: a failure to act on
+    captured = capsys.readouterr()
+    printed = captured.out
     assert "NO RECIPE TO BUILD" in printed and "give it one (target: X, tolerance: T)" in printed
+    assert "solve optimal, but there is no recipe to build" in captured.err
     assert not (tmp_path / "out" / "customised.yaml").exists()
 
 

@@ -288,7 +288,11 @@ def cmd_solve(args) -> int:
 
             write_report(cfg, out, result=result)
             print(f"wrote {out}/report.html, report.md, sensitivity.csv")
-    return EXIT_OK if result.status == "optimal" else _failed(f"solve {result.status}: {result.message}")
+    if result.status != "optimal":
+        return _failed(f"solve {result.status}: {result.message}")
+    if result.no_recipe:  # an optimum on the continuous variables, but no step of the bench's holds it
+        return _failed(f"solve optimal, but there is no recipe to build: {result.no_recipe}")
+    return EXIT_OK
 
 
 def cmd_pareto(args) -> int:

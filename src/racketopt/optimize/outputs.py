@@ -134,7 +134,7 @@ def solve_and_write(cfg: Config, out, log=print) -> SolveResult:
     why_not = ""
     if cfg.design.customises and result.values and result.optimum_verified is not None:
         recipe = make_recipe(cfg, result.values, _level(result), (result.spec_sheets or {}).get("baseline"))
-        why_not = not_usable(result, recipe)
+        why_not = result.no_recipe = not_usable(result, recipe)
         extra["recipe"] = {**recipe.as_dict(), "usable": not why_not, "not_usable_because": why_not or None}
         written += write_recipe(out, cfg, result, recipe, why_not)
     write_json(out / "result.json", {**result.as_dict(), **extra, "provenance": provenance(cfg)})

@@ -68,6 +68,9 @@ class SolveResult:
     #: The optimum's design-variable values by name (model parameters, ``lead_g.*`` [g],
     #: ``string_tension_lb`` [lb]); empty when the solve never ran.
     values: dict = field(default_factory=dict)
+    #: Why the rounded recipe of a customisation is not one to build ("" when it is, or without
+    #: one), set by :func:`racketopt.optimize.outputs.solve_and_write`: the command exits 3 on it.
+    no_recipe: str = ""
 
     def as_dict(self) -> dict:
         """The ``result.json`` content (without provenance).
