@@ -318,3 +318,55 @@ def test_from_dict_round_trip(paper_config_path):
     with pytest.raises(ConfigError) as info:
         from_dict({"model": {"params": {"k1": "stiff"}}})
     assert "model.params.k1" in str(info.value)
+
+
+# ------------------------------------------------------------------ positions in cm from the tip (issue 21, item 5)
+
+def _pure_drive_text(objective: str, simulation: str = "") -> str:
+    """The shipped Pure Drive design problem with another objective (YAML flow text) and simulation section."""
+    from pathlib import Path
+
+    import yaml
+
+    data = yaml.safe_load((Path(__file__).resolve().parents[2] / "configs" / "wide_sweetspot_pure_drive.yaml").read_text())
+    data["design"]["objective"] = yaml.safe_load(objective)
+    if simulation:
+        data["simulation"] = {**data["simulation"], **yaml.safe_load(simulation)["simulation"]}
+    return yaml.safe_dump(data)
+
+
+def test_the_objective_zone_and_the_impact_point_may_be_given_in_cm_from_the_tip():
+    """The config's own comment: on this frame p = from_tip_cm - 20 cm (tip toward the k2 end); the
+    shipped zone [-0.10, 0.05] m is 10-25 cm from the tip."""
+    from racketopt.config import loads
+
+    in_m = loads(_pure_drive_text("{name: wide_sweet_spot, zone: [-0.10, 0.05], points: 7}"), "m.yaml")
+    in_cm = loads(_pure_drive_text("{name: wide_sweet_spot, zone_from_tip_cm: [10, 25], points: 7}",
+                                   "\nsimulation: {from_tip_cm: 17.5}\n"), "cm.yaml")
+    assert in_cm.design.objective.zone == pytest.approx(in_m.design.objective.zone, abs=1e-12)
+    assert in_cm.p == pytest.approx(-0.025, abs=1e-12)
+    placed = loads(_pure_drive_text("{name: min_peak, from_tip_cm: 14}"), "p.yaml")
+    assert placed.design.objective.p == pytest.approx(-0.06, abs=1e-12)
+
+
+@pytest.mark.parametrize("objective, simulation, key, words", [
+    ("{name: min_peak, from_tip_cm: 14, p: -0.06}", "", "design.objective.from_tip_cm", "not both"),
+    ("{name: wide_sweet_spot, zone_from_tip_cm: [25, 10]}", "", "design.objective.zone_from_tip_cm", "not below"),
+    ("{name: wide_sweet_spot, zone_from_tip_cm: [10, 250]}", "", "design.objective.zone_from_tip_cm[1]", "at most"),
+    ("{name: wide_sweet_spot, zone_from_tip_cm: 10}", "", "design.objective.zone_from_tip_cm", "[a, b] in cm"),
+    ("{name: min_peak}", "", "design.objective", "from_tip_cm (cm from the tip)"),
+    ("{name: min_peak, p: 0.0}", "\nsimulation: {from_tip_cm: -3}\n", "simulation.from_tip_cm", "at least"),
+])
+def test_a_bad_position_in_cm_is_one_line_naming_its_key(objective, simulation, key, words):
+    from racketopt.config import ConfigError, loads
+
+    with pytest.raises(ConfigError) as err:
+        loads(_pure_drive_text(objective, simulation), "bad.yaml")
+    assert err.value.key == key and words in str(err.value), str(err.value)
+
+
+def test_cm_from_the_tip_without_a_racket_section_say_what_to_give():
+    from racketopt.config import ConfigError, loads
+
+    with pytest.raises(ConfigError, match="need a racket section; give the position as p in m"):
+        loads("name: x\nsimulation: {from_tip_cm: 20}\n", "x.yaml")

@@ -134,8 +134,9 @@ def parse_model(tree: Tree):
     return ModelSpec(formulation, contact, 0.0, restitution), smoothing, params
 
 
-def _parse_simulation(tree: Tree, params: Params):
-    keys = ("duration", "samples", "window", "rtol", "atol", "method", "max_num_steps", "threads", "integrator", "p")
+def _parse_simulation(tree: Tree, params: Params, racket: Racket | None = None):
+    keys = ("duration", "samples", "window", "rtol", "atol", "method", "max_num_steps", "threads", "integrator", "p",
+            "from_tip_cm")
     s = section(tree, tree.data, "simulation", keys)
     d = SimSettings()
     kw = {
@@ -159,7 +160,7 @@ def _parse_simulation(tree: Tree, params: Params):
     settings = SimSettings(**kw)
     if settings.window / settings.dt < 10:
         raise tree.error("simulation.samples", "too few samples: the window holds fewer than 10")
-    p = _impact_point(tree, "simulation.p", s.get("p", 0.0), params)
+    p = _point_or_cm(tree, "simulation", s if "from_tip_cm" in s else {"p": 0.0, **s}, params, racket)
     return settings, p
 
 
@@ -169,6 +170,40 @@ def _impact_point(tree: Tree, key: str, value: Any, params: Params) -> float:
         return params.check_impact_point(value, key)
     except ParameterError as exc:
         raise tree.error(key, str(exc).partition(": ")[2]) from None
+
+
+def _cm_to_p(tree: Tree, key: str, value: Any, params: Params, racket: Racket | None) -> float:
+    """A position given in cm from the tip (``key``) as the model's p [m], checked on the rod."""
+    if racket is None:
+        raise tree.error(key, "cm from the tip need a racket section; give the position as p in m")
+    g = racket.geometry
+    cm = number(tree, key, value, minimum=0, maximum=g.length * 100)
+    return _impact_point(tree, key, float(g.p_of(g.length - cm / 100)), params)
+
+
+def _point_or_cm(tree: Tree, prefix: str, s: dict, params: Params, racket: Racket | None) -> float:
+    """``{prefix}.p`` [m] or ``{prefix}.from_tip_cm`` [cm from the tip] (one of them) as p [m]."""
+    if "p" in s and "from_tip_cm" in s:
+        raise tree.error(f"{prefix}.from_tip_cm", "give p (m on the rod) or from_tip_cm (cm from the tip), not both")
+    if "from_tip_cm" in s:
+        return _cm_to_p(tree, f"{prefix}.from_tip_cm", s["from_tip_cm"], params, racket)
+    return _impact_point(tree, f"{prefix}.p", s["p"], params)
+
+
+def _zone_or_cm(tree: Tree, prefix: str, s: dict, params: Params, racket: Racket | None) -> tuple[float, float]:
+    """``{prefix}.zone`` [m] or ``{prefix}.zone_from_tip_cm`` [cm from the tip] (one of them) as (a, b) [m], a < b."""
+    if "zone" in s and "zone_from_tip_cm" in s:
+        raise tree.error(f"{prefix}.zone_from_tip_cm", "give zone (m on the rod) or zone_from_tip_cm (cm from the "
+                         "tip), not both")
+    if "zone" in s:
+        return _zone(tree, f"{prefix}.zone", s["zone"], params)
+    key, value = f"{prefix}.zone_from_tip_cm", s["zone_from_tip_cm"]
+    if not isinstance(value, list) or len(value) != 2:
+        raise tree.error(key, "give the zone as [a, b] in cm from the tip")
+    ends = [_cm_to_p(tree, f"{key}[{i}]", v, params, racket) for i, v in enumerate(value)]
+    if not float(value[0]) < float(value[1]):
+        raise tree.error(key, f"zone start {value[0]} cm is not below its end {value[1]} cm")
+    return min(ends), max(ends)
 
 
 def _parse_sweep(tree: Tree, params: Params, settings: SimSettings) -> SweepSettings:
@@ -284,24 +319,30 @@ def _check_points_stay_on_rod(tree: Tree, objective: Objective, variables: list,
 
 
 def _parse_objective(tree: Tree, d: dict, params: Params, spec: ModelSpec, racket: Racket | None) -> Objective:
-    keys = ("name", "p", "zone", "points", "measure", "weights", "keep", "neighbour", "kind")
+    keys = ("name", "p", "zone", "points", "measure", "weights", "keep", "neighbour", "kind", "from_tip_cm",
+            "zone_from_tip_cm")
     o = d.get("objective")
     if isinstance(o, dict) and o.get("name") == "robust":
         return Objective("robust", points=0, robust=parse_robust(tree, o, params, racket is not None, spec.contact))
     o = section(tree, d, "design.objective", keys, required=True)
     name = choice(tree, "design.objective.name", o.get("name"), OBJECTIVES)
     needs = {"min_peak": ("p",), "wide_sweet_spot": ("zone",), "place_sweet_spot": ("p",)}[name]
+    in_cm = {"p": "from_tip_cm", "zone": "zone_from_tip_cm"}
     for k in needs:
-        if k not in o:
-            raise tree.error("design.objective", f"{name} needs {k}")
+        if k not in o and in_cm[k] not in o:
+            raise tree.error("design.objective", f"{name} needs {k} (m on the rod) or {in_cm[k]} (cm from the tip)")
     allowed = {"min_peak": ("name", "p"),
                "wide_sweet_spot": ("name", "zone", "points", "measure", "weights"),
                "place_sweet_spot": ("name", "p", "keep", "neighbour", "kind")}[name]
+    allowed += tuple(in_cm[k] for k in needs)
     for k in o:
         if k not in allowed:
             raise tree.error(f"design.objective.{k}", f"is not used by {name} (it takes: {', '.join(allowed)})")
-    p = _impact_point(tree, "design.objective.p", o["p"], params) if "p" in o else None
-    zone = _zone(tree, "design.objective.zone", o["zone"], params) if "zone" in o else None
+    p = zone = None
+    if "p" in needs:
+        p = _point_or_cm(tree, "design.objective", o, params, racket)
+    else:
+        zone = _zone_or_cm(tree, "design.objective", o, params, racket)
     points = number(tree, "design.objective.points", o.get("points", 7), integer=True, minimum=2,
                     maximum=limits.MAX_OBJECTIVE_POINTS)
     measure = choice(tree, "design.objective.measure", o.get("measure", "worst"), MEASURES)
@@ -456,7 +497,7 @@ def _parse(tree: Tree, name: str | None) -> Config:
     model = tree.data.get("model") or {}
     kind = parse_kind(tree, model, racket is not None and racket.spec is not None)
     frame = parse_frame(tree, model, kind)
-    settings, p = _parse_simulation(tree, params)
+    settings, p = _parse_simulation(tree, params, racket)
     sweep = _parse_sweep(tree, params, settings)
     if kind == "frame":
         frame_design, design = parse_frame_design(tree, racket.geometry.length * 100), None
