@@ -58,7 +58,7 @@ from racketopt.config.params import PARAM_NAMES  # noqa: E402
 from racketopt.model.frequencies import natural_frequencies_expr  # noqa: E402
 from racketopt.optimize.nlp import settings_for_nlp  # noqa: E402
 from racketopt.optimize import verify  # noqa: E402
-from racketopt.optimize.pareto import pareto_front  # noqa: E402
+from racketopt.fronts import pareto_front  # noqa: E402
 
 CONFIG = ROOT / "configs" / "pareto_vibration_power.yaml"
 REBOUND_REF = 19.0  # m/s, the hypervolume's reference on the rebound axis

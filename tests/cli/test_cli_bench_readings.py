@@ -137,8 +137,8 @@ def test_a_study_over_the_impact_point_of_a_racket_plots_cm_from_the_tip(tmp_pat
 
 
 def test_a_front_traded_against_paper_power_says_so(tmp_path):
-    from racketopt.optimize.pareto import Front, FrontPoint
-    from racketopt.optimize.pareto_outputs import _labels, write_front
+    from racketopt.fronts import Front, FrontPoint
+    from racketopt.report.fronts import _labels, write_front
 
     cfg = load(ROOT / "configs" / "pareto_vibration_power.yaml")
     pts = [FrontPoint(b, "optimal", {"k2": 2e5}, None, 2e4 + 1e3 * i, b, -1e3, 1) for i, b in enumerate((20, 21))]

@@ -202,7 +202,7 @@ def test_an_interrupted_adaptive_or_to_best_front_keeps_its_verified_points(monk
     """spacing: adaptive or to: best wrote 0 points after Ctrl-C: the ends already verified are kept."""
     import dataclasses
 
-    import racketopt.optimize.pareto_adaptive as adaptive
+    import racketopt.fronts.adaptive as adaptive
     from racketopt.errors import Interrupted
 
     from types import SimpleNamespace

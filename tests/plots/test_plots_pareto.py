@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from racketopt.optimize.pareto import Front, FrontPoint
-from racketopt.optimize.pareto_outputs import jumps_to
+from racketopt.fronts import Front, FrontPoint
+from racketopt.report.fronts import jumps_to
 from racketopt.plots.pareto import designs_figure
 
 

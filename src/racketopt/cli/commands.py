@@ -292,7 +292,7 @@ def cmd_solve(args) -> int:
 
 
 def cmd_pareto(args) -> int:
-    from ..optimize.pareto_outputs import pareto_and_write
+    from .pareto_command import pareto_and_write
 
     cfg = _load(args.config, args)
     if cfg.pareto is None:

@@ -1,6 +1,6 @@
 """Figures of a trade-off front: the front itself with its slope, and the designs along it.
 
-The figures take plain arrays and labels (computed by :mod:`racketopt.optimize.pareto`);
+The figures take plain arrays and labels (computed by :mod:`racketopt.fronts`);
 nothing here computes.
 """
 

@@ -4,7 +4,7 @@ The objective is drawn against the first bounded quantity, one coloured line per
 second bound (a legend in its unit, or a colour bar when there are many levels), beside the
 two slopes of the front; the designs along the front are small multiples with the same
 colours. The figures take plain arrays and labels (computed by
-:mod:`racketopt.optimize.pareto_grid`); nothing here computes.
+:mod:`racketopt.fronts.grid`); nothing here computes.
 """
 
 from __future__ import annotations

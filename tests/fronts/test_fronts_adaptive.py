@@ -18,13 +18,13 @@ from racketopt.config import from_dict
 from racketopt.errors import SolveError
 from racketopt.optimize import verify
 from racketopt.optimize.nlp import baseline_scale, build_problem
-from racketopt.optimize.pareto import FrontPoint, pareto_front
-from racketopt.optimize.pareto_adaptive import MIN_GAP, fill, gap_widths
-from racketopt.optimize.pareto_ends import ANCHOR_MARGIN, anchor_from
-from racketopt.optimize.pareto_runs import bound_multipliers, front_problem, p_values_at, z_of
+from racketopt.fronts import FrontPoint, pareto_front
+from racketopt.fronts.adaptive import MIN_GAP, fill, gap_widths
+from racketopt.fronts.ends import ANCHOR_MARGIN, anchor_from
+from racketopt.fronts.runs import bound_multipliers, front_problem, p_values_at, z_of
 from racketopt.optimize.solver import fresh_problem, run_start, start_slacks
 
-from test_optimize_pareto import ONE  # the one-variable problem whose front a dense scan gives
+from test_fronts_front import ONE  # the one-variable problem whose front a dense scan gives
 
 K2 = (1.4e5, 2.6e5)  # ONE's bounds of its one variable, k2 [N/m]
 
@@ -37,7 +37,7 @@ def _one(**pareto):
 
 @pytest.fixture(scope="module")
 def scan():
-    """ONE's dense scan: vibration and rebound both increase with k2 (checked in test_optimize_pareto)."""
+    """ONE's dense scan: vibration and rebound both increase with k2 (checked in test_fronts_front)."""
     cfg = from_dict(ONE)
     k2 = np.linspace(*K2, 121)
     pp = np.array([peak_to_peak_at(cfg.params.replace(k2=k), [0.1], cfg.spec, cfg.settings)[0] for k in k2])

@@ -1,25 +1,25 @@
-"""What ``racketopt pareto`` prints and writes: front.csv, front.json, front.png, designs.png.
+"""What ``racketopt pareto`` prints and writes of a computed front: front.csv, front.json, front.png, designs.png.
 
 A front of two objectives (one swept bound) and of three (a second swept bound,
 ``pareto.levels``) are written alike; the three-objective files carry the second bound, its
-verified quantity and its slopes beside the first's.
+verified quantity and its slopes beside the first's. The fronts are computed by
+:mod:`racketopt.fronts`; nothing here computes (the command, :mod:`racketopt.cli.pareto_command`,
+computes and then writes).
 """
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
 
 from ..config.caveats import caveats, quantity_caveat, tag
 from ..config.design import bound_sense
-from ..errors import Interrupted
 from ..io.files import write_csv, write_json
 from ..io.record import provenance
 from ..units import unit_of
-from .pareto import Front, pareto_front
-from .pareto_ends import ANCHOR_MARGIN
+from ..fronts.ends import ANCHOR_MARGIN
+from ..fronts.points import Front
 
 
 def _num(x):
@@ -266,29 +266,6 @@ def write_front(front: Front, out, log=print) -> None:
     log(f"wrote {out}/front.csv, front.json, front.png, designs.png")
 
 
-def pareto_and_write(cfg, out, log=print) -> Front:
-    """Compute the front of ``cfg`` and write front.csv, front.json, front.png and designs.png to ``out``."""
-    s = cfg.pareto
-    end = "the best value any allowed design reaches" if s.to_best else f"{s.values[-1]:g}"
-    text = f"{s.bound} from {s.values[0]:g} to {end} ({s.points} points" + (
-        ", placed along the front)" if s.spacing == "adaptive" else ")")
-    if s.level_bound is not None:
-        text += (f" at {len(s.level_values)} levels of {s.level_bound} from {s.level_values[0]:g} to "
-                 f"{s.level_values[-1]:g}")
-    log(f"front of {cfg.name}: {text}")
-    t0 = time.perf_counter()
-    try:
-        front = pareto_front(cfg, log=log)
-    except KeyboardInterrupt as exc:
-        points = exc.partial if isinstance(getattr(exc, "partial", None), list) else []
-        write_json(out / "front.json", {**interrupted_front(cfg, points, time.perf_counter() - t0),
-                                        "provenance": provenance(cfg)})
-        raise Interrupted(points, f"wrote {out}/front.json (stopped by Ctrl-C; {len(points)} points finished in "
-                                  "this process, not checked for dominance)") from None
-    write_front(front, out, log)
-    return front
-
-
 def interrupted_front(cfg, points: list, wall_time_s: float) -> dict:
     """front.json of a front stopped by Ctrl-C: status ``interrupted`` and the points finished by then
     (the swept bounds, status, verified objective and quantities, the design, the message)."""
@@ -299,3 +276,23 @@ def interrupted_front(cfg, points: list, wall_time_s: float) -> dict:
     return {"status": "interrupted", "message": "stopped by Ctrl-C before the front was complete",
             "bound": s.bound, "level_bound": s.level_bound, "points": rows, "wall_time_s": wall_time_s,
             "method": method_of(s)}
+
+
+def front_heading(cfg) -> str:
+    """The line the command prints before the front: the config's name and its sweep."""
+    s = cfg.pareto
+    end = "the best value any allowed design reaches" if s.to_best else f"{s.values[-1]:g}"
+    text = f"{s.bound} from {s.values[0]:g} to {end} ({s.points} points" + (
+        ", placed along the front)" if s.spacing == "adaptive" else ")")
+    if s.level_bound is not None:
+        text += (f" at {len(s.level_values)} levels of {s.level_bound} from {s.level_values[0]:g} to "
+                 f"{s.level_values[-1]:g}")
+    return f"front of {cfg.name}: {text}"
+
+
+def write_interrupted(cfg, points: list, wall_time_s: float, out) -> str:
+    """Write front.json of a front stopped by Ctrl-C (:func:`interrupted_front`, with provenance); returns
+    the line that says so."""
+    write_json(Path(out) / "front.json", {**interrupted_front(cfg, points, wall_time_s), "provenance": provenance(cfg)})
+    return (f"wrote {out}/front.json (stopped by Ctrl-C; {len(points)} points finished in this process, not "
+            "checked for dominance)")

@@ -17,7 +17,7 @@ second multi-start:
 
 The best run wins (the least objective; for the anchor the best value of the quantity); ties go
 to the earlier seed, so that the ends are the same in one process or several. The runs share one
-built problem per process (:func:`racketopt.optimize.pareto_runs.front_problem`).
+built problem per process (:func:`racketopt.fronts.runs.front_problem`).
 """
 
 from __future__ import annotations
@@ -26,9 +26,10 @@ import numpy as np
 
 from ..config.design import bound_sense
 from ..config.schema import Config
-from .pareto import FrontPoint, _point
-from .pareto_runs import anchor_run, cold_run, front_problem, p_values_at, z_of
-from .solver import first_start, starting_points
+from ..optimize.solver import first_start, starting_points
+from .chains import _point
+from .points import FrontPoint
+from .runs import anchor_run, cold_run, front_problem, p_values_at, z_of
 
 #: Where a front that ends at the best value of its quantity (``to: best``) ends: this fraction of
 #: the sweep's length inside the anchor's value, so that the bound leaves the design some room.

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..simulation.numeric import native_call
-from .nlp import build_problem
-from .solver import design_of, fresh_problem, run_start, start_slacks, z_of
+from ..optimize.nlp import build_problem
+from ..optimize.solver import design_of, fresh_problem, run_start, start_slacks, z_of
 
 #: IPOPT options of a warm start from the neighbouring point's primal-dual solution.
 WARM_START = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-9,

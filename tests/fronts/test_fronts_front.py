@@ -13,7 +13,7 @@ from racketopt.analysis.sweetspots import rebound_speeds
 from racketopt.cli import main
 from racketopt.config import ConfigError, from_dict, load
 from racketopt.optimize import verify
-from racketopt.optimize.pareto import FrontPoint, mark_dominance, pareto_front
+from racketopt.fronts import FrontPoint, mark_dominance, pareto_front
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -8,12 +8,9 @@ and "less is better" for a maximum bound (``hand_force_max``), as
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
-if TYPE_CHECKING:
-    from .pareto import FrontPoint
+from .points import FrontPoint
 
 #: Relative difference below which two verified values count as equal (integration noise).
 TIE = 1e-6

@@ -1,6 +1,6 @@
 """A front of two objectives with its points placed along it (``pareto.spacing: adaptive``).
 
-The two ends come first (:mod:`racketopt.optimize.pareto_ends`). Every design of the front
+The two ends come first (:mod:`racketopt.fronts.ends`). Every design of the front
 answers a stretch of the swept bound: solved with the bound at e, its bounded quantity is q,
 and it stays the optimum for every bound value between e and q (a tighter bound that it
 already meets leaves it optimal): the stretch where the bound is not active. Between two
@@ -31,7 +31,7 @@ after :data:`SOLVES_PER_POINT` x ``pareto.points`` solves.
 A round's bisections are independent and share the worker processes
 (``design.solver.workers``); a round has :data:`ROUND` of them whatever the number of
 processes, and a run's result does not depend on the runs before it on the same problem
-(:func:`racketopt.optimize.pareto_runs.front_problem`), so the front is the same in one process
+(:func:`racketopt.fronts.runs.front_problem`), so the front is the same in one process
 or several. Every point is verified as ``solve`` verifies.
 """
 
@@ -46,11 +46,12 @@ import numpy as np
 from ..config.design import bound_quantity, bound_sense, objective_unit
 from ..config.schema import Config
 from ..errors import Interrupted, SolveError
-from .pareto import Baseline, Front, FrontPoint, _point, baseline_of, chains, extend_chains, point_text, run_stage, solve_chain
-from .pareto_ends import anchored_end, far_end, first_end, same_design
-from .pareto_rules import finite_difference_slopes, mark_dominance
-from .pareto_runs import WARM_START, Run, cold_run, front_problem, p_values_at, warm_run, z_of
-from .workers import worker_count, worker_pool
+from ..optimize.workers import worker_count, worker_pool
+from .chains import Baseline, _point, baseline_of, chains, extend_chains, run_stage, solve_chain
+from .ends import anchored_end, far_end, first_end, same_design
+from .points import Front, FrontPoint, point_text
+from .rules import finite_difference_slopes, mark_dominance
+from .runs import WARM_START, Run, cold_run, front_problem, p_values_at, warm_run, z_of
 
 #: Gaps bisected per round (fixed, so that the front does not depend on the number of processes).
 ROUND = 2
@@ -233,7 +234,7 @@ def even_between(cfg: Config, base: Baseline, first: FrontPoint, last: FrontPoin
                  log=print) -> list[FrontPoint]:
     """The points of an evenly spaced sweep from ``first`` to ``last`` (at ``end``): two chains of warm
     starts from the two ends toward the middle, carried across it where better
-    (:func:`racketopt.optimize.pareto.extend_chains`)."""
+    (:func:`racketopt.fronts.chains.extend_chains`)."""
     values = cfg.pareto.sweep_to(end)
     (low, _), (high, _) = chains(values)
     bound = cfg.pareto.bound

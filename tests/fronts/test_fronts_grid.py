@@ -15,8 +15,8 @@ from racketopt.analysis import peak_to_peak_at
 from racketopt.analysis.sweetspots import hand_force_peaks, rebound_speeds
 from racketopt.config import from_dict
 from racketopt.optimize import verify
-from racketopt.optimize.pareto import FrontPoint, mark_dominance, pareto_front
-from racketopt.optimize.pareto_outputs import write_front
+from racketopt.fronts import FrontPoint, mark_dominance, pareto_front
+from racketopt.report.fronts import write_front
 
 # Two variables, one impact point. Over this box (scanned) a stiffer strong joint k2 and a heavier
 # grip m3 both raise the vibration at p = 0.1 m and the rebound speed there and both lower the

@@ -1,26 +1,13 @@
-"""Trade-off fronts by the epsilon-constraint method, each point verified as ``solve`` verifies.
+"""The chains of warm starts a front is made of, and the front of two objectives evenly spaced.
 
-The design problem's objective f is minimised while one of its bounds (the config's
-``pareto.bound``) takes the values of the sweep. The bound is already an NLP parameter of the
-built problem (:func:`racketopt.optimize.nlp.build_problem`), so one IPOPT solver serves a
-chain of points: its first point is a multi-start solve, each next point starts from its
-neighbour's primal-dual solution (warm start), and a point whose warm start fails is tried
-again from the neighbour's design and the problem's starts. The front is two chains, one from
-each end of the sweep toward the middle (in two processes with ``design.solver.workers`` > 1,
-the same points either way).
-
-Each optimum is verified independently (finer samples, tighter tolerances, exact contact law)
-with the bound at its value. The second objective is the verified value of the quantity the
-bound limits (for ``rebound_speed_min`` the least rebound speed over the zone). IPOPT's
-multiplier of the bound is the slope of the front, ``d f* / d bound`` (envelope theorem); the
-front also carries the finite-difference slope of the verified points beside it. Points that
-failed, did not verify, or are dominated by another verified point are flagged, not dropped.
-The knee is the verified non-dominated point farthest from the line through the front's two
-ends (both objectives scaled to [0, 1]).
-
-A front of three objectives (a second swept bound, ``pareto.levels``) is a grid of such
-chains, one per level of the second bound: :mod:`racketopt.optimize.pareto_grid`. The pieces
-here serve both: a chain runs through "cells" (the values of the swept bounds at a point).
+A chain runs through "cells" (the values of the swept bounds at a point): its first point is
+a multi-start solve (or a warm start from a neighbour's solution), each next point starts from
+the one before's primal-dual solution, and a point whose warm start fails is tried again from
+the neighbour's design and the problem's starts. Each point is verified as ``solve`` verifies
+(:func:`_point`). :func:`even_front` is the front of two objectives at evenly spaced values: two
+chains, one from each end toward the middle, carried across it where better
+(:func:`extend_chains`). The grid (:mod:`.grid`) and the fronts solved from their ends
+(:mod:`.ends`, :mod:`.adaptive`) build on the same pieces.
 """
 
 from __future__ import annotations
@@ -28,122 +15,20 @@ from __future__ import annotations
 import dataclasses
 import time
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import dataclass, field
-
+from dataclasses import dataclass
 
 from ..config.customise import params_of_design
 from ..config.design import bound_quantity, objective_unit, with_bound
-from ..config.params import Params
 from ..config.schema import Config
 from ..errors import IntegrationError, Interrupted, SolveError
-from .nlp import baseline_scale, build_problem
-from .aim import REAIMS, reaimed
-from .pareto_rules import finite_difference_slopes, mark_dominance
-from .pareto_runs import WARM_START, Run, cold_run, p_values_at, warm_run, z_of
-from .solver import fresh_problem, starting_points
-from .verification import verify
-from .workers import run_calls, worker_count, worker_pool
-
-
-
-@dataclass
-class FrontPoint:
-    """One point of a front.
-
-    Attributes
-    ----------
-    bound : float
-        The swept bound's value [its unit].
-    status : str
-        ``optimal`` (IPOPT succeeded and the verified design holds every constraint),
-        ``unverified`` (IPOPT succeeded, the verification found a violation or could not run)
-        or ``failed`` (IPOPT did not succeed).
-    values : dict
-        The design variables.
-    params : Params
-    objective : float or None
-        Verified objective [its unit].
-    quantity : float or None
-        Verified value of the bounded quantity [its unit].
-    slope : float or None
-        ``d objective / d bound`` from IPOPT's multiplier of the bound.
-    iterations : int
-    dominated : bool
-    knee : bool
-    message : str
-    slope_fd : float or None
-        ``d objective / d bound`` by central differences of the verified points.
-    level : float or None
-        Three objectives: the second swept bound's value [its unit] (None for two).
-    level_quantity : float or None
-        Verified value of the quantity the second bound limits [its unit].
-    level_slope, level_slope_fd : float or None
-        ``d objective / d level`` from IPOPT's multiplier of the second bound, and by central
-        differences across the levels at the same ``bound``.
-    """
-
-    bound: float
-    status: str
-    values: dict
-    params: Params
-    objective: float | None
-    quantity: float | None
-    slope: float | None
-    iterations: int
-    dominated: bool = False
-    knee: bool = False
-    message: str = ""
-    slope_fd: float | None = None
-    level: float | None = None
-    level_quantity: float | None = None
-    level_slope: float | None = None
-    level_slope_fd: float | None = None
-    #: The NLP solution (for a warm start from this point); not written to files.
-    run: object = field(default=None, repr=False, compare=False)
-
-
-@dataclass
-class Front:
-    """A computed front and how it was made.
-
-    ``bound``, ``quantity``, ``better`` (``"max"`` when more of the quantity is better) and
-    ``quantity_unit`` describe the swept bound; the ``level_*`` attributes the second swept bound
-    of a front of three objectives (None for two).
-    """
-
-    cfg: Config
-    bound: str
-    quantity: str
-    better: str
-    points: list[FrontPoint]
-    baseline_objective: float | None
-    baseline_quantity: float | None
-    objective_unit: str
-    quantity_unit: str
-    wall_time_s: float
-    notes: list[str] = field(default_factory=list)
-    level_bound: str | None = None
-    level_quantity: str | None = None
-    level_better: str | None = None
-    level_quantity_unit: str = ""
-    baseline_level_quantity: float | None = None
-
-    def verified(self) -> list[FrontPoint]:
-        """The points with status optimal."""
-        return [p for p in self.points if p.status == "optimal"]
-
-
-def _record(verified, name: str):
-    for r in verified.constraints:
-        if r["name"] == name:
-            return r
-    return None
-
-
-def cell_of(cfg: Config, point: FrontPoint) -> dict[str, float]:
-    """The values of the swept bounds at a point, ``{bound: value}`` in the order of ``cfg.pareto.bounds``."""
-    values = (point.bound, point.level)
-    return dict(zip(cfg.pareto.bounds, values))
+from ..optimize.aim import REAIMS, reaimed
+from ..optimize.nlp import baseline_scale, build_problem
+from ..optimize.solver import fresh_problem, starting_points
+from ..optimize.verification import verify
+from ..optimize.workers import run_calls, worker_count, worker_pool
+from .points import Front, FrontPoint, _record, cell_of, point_text
+from .rules import finite_difference_slopes, mark_dominance
+from .runs import WARM_START, Run, cold_run, p_values_at, warm_run, z_of
 
 
 def solve_chain(cfg: Config, scale: float, spot_level: float, cells: list[dict[str, float]], first: int,
@@ -326,36 +211,17 @@ def run_stage(pool, workers: int, calls: list) -> list:
                          "chains in this process") from None
 
 
-def pareto_front(cfg: Config, log=print) -> Front:
-    """The front of ``cfg``'s objective against its ``pareto.bound`` (see the module docstring).
+def even_front(cfg: Config, log=print) -> Front:
+    """The front of two objectives at the evenly spaced values of ``pareto.bound``.
 
-    With ``pareto.to: best`` or ``spacing: adaptive`` the front is solved from its ends
-    (:func:`racketopt.optimize.pareto_adaptive.front_from_ends`). Otherwise it is two chains of
-    warm starts, one from each end toward the middle: each chain
-    starts with a multi-start solve at its end of the sweep, which also guards the other half
-    against a chain stuck on one branch of a non-convex front. With ``design.solver.workers``
-    above 1 the two chains run in two processes; the points are the same either way. With a
-    second swept bound (``pareto.levels``) the front has three objectives:
-    :func:`racketopt.optimize.pareto_grid.grid_front`.
-
-    Raises
-    ------
-    SolveError
-        When the config has no ``pareto`` section or its baseline cannot be simulated.
+    Two chains of warm starts, one from each end toward the middle: each chain starts with a
+    multi-start solve at its end of the sweep, which also guards the other half against a chain
+    stuck on one branch of a non-convex front. With ``design.solver.workers`` above 1 the two
+    chains run in two processes; the points are the same either way.
     """
-    if cfg.pareto is None or cfg.design is None:
-        raise SolveError("the config has no pareto section (pareto: {bound, from, to, points})")
-    if cfg.pareto.level_bound is not None:
-        from .pareto_grid import grid_front
-
-        return grid_front(cfg, log)
     t0 = time.perf_counter()
     bound = cfg.pareto.bound
     record_name, better = bound_quantity(bound)
-    if cfg.pareto.spacing == "adaptive" or cfg.pareto.to_best:
-        from .pareto_adaptive import front_from_ends
-
-        return front_from_ends(cfg, log)
     base = baseline_of(cfg)
     parts = [c for c in chains(cfg.pareto.values) if c[0]]
     calls = [(_chain, (cfg, base.scale, base.spot_level, values, first)) for values, first in parts]
@@ -378,14 +244,3 @@ def pareto_front(cfg: Config, log=print) -> Front:
                  objective_unit(cfg.design.objective), unit, time.perf_counter() - t0)
 
 
-def point_text(p: FrontPoint, record_name: str, level_record: str | None = None) -> str:
-    """The log line's end of a point: its status, objective and verified quantities."""
-    if p.status == "failed":
-        return "failed"
-    level = f", {level_record} {_short(p.level_quantity)}" if level_record else ""
-    return (f"{p.status}, objective {_short(p.objective)}, {record_name} {_short(p.quantity)}{level}, "
-            f"{p.iterations} iterations")
-
-
-def _short(x) -> str:
-    return "-" if x is None else f"{x:.6g}"

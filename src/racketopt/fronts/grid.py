@@ -4,7 +4,7 @@ The design problem's objective f is minimised at every cell of the grid ``pareto
 ``pareto.level_values`` of its two swept bounds A (``pareto.bound``) and B
 (``pareto.level_bound``); both are NLP parameters of one built problem. The grid is a line of
 the front per level of B, each line made as a front of two objectives is
-(:mod:`racketopt.optimize.pareto`): two chains of warm starts along A from its two ends toward
+(:mod:`racketopt.fronts.chains`): two chains of warm starts along A from its two ends toward
 the middle, then carried across the middle where that does better. The first point of each
 chain is warm-started from the neighbouring level's point at the same end of A:
 
@@ -22,7 +22,7 @@ and third objectives are the verified values of the two bounded quantities. The 
 IPOPT's multipliers of the two bounds (``d f*/d A`` and ``d f*/d B``, envelope theorem), with
 the central finite differences of the verified points along A (within a level) and along B
 (across the levels at the same A). Dominance is in the three objectives, each in its own sense
-(:mod:`racketopt.optimize.pareto_rules`); the knee is the verified non-dominated point nearest
+(:mod:`racketopt.fronts.rules`); the knee is the verified non-dominated point nearest
 the utopia point with the three objectives scaled to [0, 1].
 """
 
@@ -32,9 +32,10 @@ import time
 
 from ..config.design import bound_quantity, objective_unit
 from ..config.schema import Config
-from .pareto import Baseline, Front, FrontPoint, baseline_of, chains, extend_chains, point_text, run_stage, solve_chain
-from .pareto_rules import finite_difference_slopes, mark_dominance
-from .workers import worker_count, worker_pool
+from ..optimize.workers import worker_count, worker_pool
+from .chains import Baseline, baseline_of, chains, extend_chains, run_stage, solve_chain
+from .points import Front, FrontPoint, point_text
+from .rules import finite_difference_slopes, mark_dominance
 
 
 def edge_calls(cfg: Config, scale: float, spot_level: float) -> list:
