@@ -95,7 +95,7 @@ def _impact_point(cfg, args) -> float:
 
 
 #: The commands that take a frame config (``model.kind: frame``); the others refuse one (docs/frame.md, section 7).
-FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve")
+FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve", "pareto")
 
 
 def lumped_only(cfg, command: str):
@@ -292,15 +292,16 @@ def cmd_solve(args) -> int:
 
 
 def cmd_pareto(args) -> int:
-    from .pareto_command import pareto_and_write
+    from .pareto_command import front_job, pareto_and_write
 
     cfg = _load(args.config, args)
     if cfg.pareto is None:
         raise BadInput(f"{cfg.source}: pareto: the front needs a pareto section (bound, from, to, points; "
                        "levels: a second bound for three objectives) beside the design problem")
+    job = front_job(cfg)  # a frame's bad bounds refused here, before any work
     out = _out_dir(args, cfg.name, "pareto", FILES["pareto"])
     with run_lock(out):
-        front = pareto_and_write(cfg, out)
+        front = pareto_and_write(cfg, out, job=job)
     good = len(front.verified())
     return EXIT_OK if good >= 2 else _failed(f"{good} of {len(front.points)} points of the front verified optimal "
                                              f"(a front needs 2; see {out}/front.json)")

@@ -202,3 +202,45 @@ def parse_pareto(tree: Tree, design: Design | None, v0: float | None = None) -> 
                          f"must be at most {MAX_FRONT_POINTS:,} in all: the size limit of racketopt (see the README, "
                          "Limits)")
     return ParetoSettings(bound, values, level_bound, level_values)
+
+
+def frame_bound_names(design) -> list[str]:
+    """The bounds a frame design problem (:class:`~racketopt.config.frame_design.FrameDesign`) can sweep:
+    each end of each constraint's range, ``<name>_min`` and ``<name>_max`` (``swingweight_kgcm2_min``, ``ra_max``)."""
+    return [f"{name}_{side}" for name in design.constraints for side in ("min", "max")]
+
+
+def parse_frame_pareto(tree: Tree, design) -> ParetoSettings | None:
+    """``pareto`` of a frame config: {bound, from, to, points}, the front of the worst handle vibration
+    against one end of a constraint's range (:func:`frame_bound_names`), evenly spaced.
+
+    Each value of the sweep must leave the range a width (a ``_min`` below the range's upper end, a
+    ``_max`` above its lower end) and lie in the bench's [0, 1e4]."""
+    p = section(tree, tree.data, "pareto", (*_SWEEP_KEYS, "levels", "spacing"))
+    if not p:
+        return None
+    if design is None:
+        raise tree.error("pareto", "needs a design section: the front trades the worst handle vibration against one "
+                         "end of a constraint's range")
+    if p.get("levels") is not None:
+        raise tree.error("pareto.levels", "a frame front has one swept bound (levels: the lumped model's fronts)")
+    if p.get("spacing", "even") != "even":
+        raise tree.error("pareto.spacing", f"a frame front is evenly spaced (got {p['spacing']!r}; adaptive: the "
+                         "lumped model's fronts)")
+    allowed = frame_bound_names(design)
+    if not allowed:
+        raise tree.error("pareto.bound", "the frame design has no constraint to sweep: add one to design.constraints "
+                         "(swingweight_kgcm2, balance_cm or ra: [lower, upper])")
+    bound, values, _n = _sweep(tree, "pareto", p, allowed, DEFAULT_POINTS)
+    name, _, side = bound.rpartition("_")
+    lower, upper = design.constraints[name]
+    for key, v in (("from", values[0]), ("to", values[-1])):
+        if not 0.0 <= v <= 1e4:
+            raise tree.error(f"pareto.{key}", f"{v:g} is not a bench value of {name} (0 to 1e4)")
+        if side == "min" and not v < upper:
+            raise tree.error(f"pareto.{key}", f"{bound} {v:g} must lie below the range's upper end, {upper:g} "
+                             f"(design.constraints.{name})")
+        if side == "max" and not v > lower:
+            raise tree.error(f"pareto.{key}", f"{bound} {v:g} must lie above the range's lower end, {lower:g} "
+                             f"(design.constraints.{name})")
+    return ParetoSettings(bound, values)

@@ -20,7 +20,7 @@ from .params import PARAM_NAMES, Params
 from .racket import Racket
 from .frame_design import FrameDesign, parse_frame_design
 from .frame_section import FrameSetup, parse_frame, parse_kind
-from .pareto_section import ParetoSettings, parse_pareto
+from .pareto_section import ParetoSettings, parse_frame_pareto, parse_pareto
 from .robust import bound_at_scale, parse_robust, parse_robust_constraints
 from .racket_section import parse_racket
 from .customise_section import (parse_customisation_variables, parse_lead_total, parse_recipe,
@@ -463,7 +463,7 @@ def _parse(tree: Tree, name: str | None) -> Config:
     else:
         frame_design, design = None, _parse_design(tree, spec, params, racket)
     report = _parse_report(tree, params, design)
-    pareto = parse_pareto(tree, design, params.v0)
+    pareto = parse_frame_pareto(tree, frame_design) if kind == "frame" else parse_pareto(tree, design, params.v0)
     cfg_name = safe_name(tree, tree.data.get("name", name))
     raw = copy.deepcopy(tree.data)
     return Config(cfg_name, tree.source, spec, params, settings, p, sweep, design, report, smoothing, raw, racket,

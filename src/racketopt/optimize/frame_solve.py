@@ -72,7 +72,7 @@ class FrameSolveResult:
     zone: np.ndarray
 
 
-def _bench_numbers(model: FrameModel) -> dict:
+def bench_numbers(model: FrameModel) -> dict:
     """Swingweight [kg cm²], balance [cm] and RA of a frame."""
     p = model.mass_properties()
     return {"swingweight_kgcm2": p["swingweight"] * 1e4, "balance_cm": p["balance"] * 100, "ra": model.ra()}
@@ -98,6 +98,146 @@ def check_design(cfg: Config) -> FrameSpace:
     return space
 
 
+@dataclass
+class FrameProblem:
+    """The frame design NLP, built once for any bounds of its constraints (they are IPOPT's ``lbg``/``ubg``).
+
+    Attributes
+    ----------
+    space : FrameSpace
+    lo, hi : ndarray
+        The variables' bounds (bench units); the NLP's variables are ``u`` in [0, 1] over them, and ``t``.
+    u0 : ndarray
+        The baseline's ``u``.
+    q0 : float
+        The baseline's worst squared-vibration integral [m²/s] (the objective's scale).
+    rows : dict
+        Constraint name -> its row of ``g``.
+    solver, warm : casadi.Function
+        IPOPT from a start, and IPOPT warm-started from a neighbour's primal-dual solution.
+    """
+
+    space: FrameSpace
+    lo: np.ndarray
+    hi: np.ndarray
+    u0: np.ndarray
+    q0: float
+    rows: dict
+    solver: object
+    warm: object
+    n_zone: int
+    n_floor: int
+
+    def worst_rms(self, t: float) -> float:
+        """The worst vibration RMS [m/s] of the NLP's objective ``t``."""
+        return float(np.sqrt(max(t, 0.0) * self.q0 / self.space.base.setup.window))
+
+    def bounds_g(self, constraints: dict) -> tuple[np.ndarray, np.ndarray]:
+        """IPOPT's ``lbg``, ``ubg`` for the constraints' ranges ``{name: (lower, upper)}`` (bench units),
+        each aimed :data:`INSIDE` the range as written."""
+        glo = [np.zeros(self.n_zone)]
+        ghi = [np.full(self.n_zone, np.inf)]
+        for name in self.rows:
+            a, b = constraints[name]
+            # aim inside the bounds as written, by more than IPOPT's tolerance, so that they hold when checked
+            glo.append([a + INSIDE * max(abs(a), 1.0)])
+            ghi.append([b - INSIDE * max(abs(b), 1.0)])
+        glo.append(np.full(self.n_floor, 0.05))
+        ghi.append(np.full(self.n_floor, np.inf))
+        return np.concatenate(glo), np.concatenate(ghi)
+
+
+@dataclass(frozen=True)
+class FrameRun:
+    """One IPOPT run of a :class:`FrameProblem`: its status, design and primal-dual solution."""
+
+    ipopt_status: str
+    iterations: int
+    seconds: float
+    optimum: dict
+    t: float
+    x: np.ndarray
+    lam_g: np.ndarray
+    lam_x: np.ndarray
+
+    @property
+    def solved(self) -> bool:
+        """Whether IPOPT counts the run as solved (:data:`SOLVED`)."""
+        return self.ipopt_status in SOLVED
+
+
+#: IPOPT options of a warm start from a neighbour's primal-dual solution (as the lumped fronts').
+WARM_OPTIONS = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9, "warm_start_slack_bound_push": 1e-9,
+                "warm_start_mult_bound_push": 1e-9, "mu_init": 1e-6}
+
+
+def build_frame_problem(cfg: Config, space: FrameSpace) -> FrameProblem:
+    """The frame design NLP of ``cfg`` on the design space ``space`` (:func:`check_design`)."""
+    design = cfg.frame_design
+    baseline = check_baseline(space)
+    lo = np.array([design.variables[n][0] for n in space.names])
+    hi = np.array([design.variables[n][1] for n in space.names])
+    u = ca.MX.sym("u", len(lo))
+    z = ca.DM(lo) + ca.DM(hi - lo) * u
+    q = space.vibration_integrals(z, cfg.params.v0)
+    u0 = (np.array([baseline[n] for n in space.names]) - lo) / (hi - lo)
+    q0 = float(np.max(np.array(ca.Function("q", [u], [q])(u0))))
+    t = ca.MX.sym("t")
+    values = space.values_of(z)
+    g = [t - q.T / q0]
+    rigid = space.rigid_numbers(values)
+    bench = {"swingweight_kgcm2": rigid["swingweight"] * 1e4, "balance_cm": rigid["balance"] * 100}
+    rows = {}
+    for name in design.constraints:
+        rows[name] = q.shape[1] + len(rows)
+        g.append(space.ra(values) if name == "ra" else bench[name])
+    floor = space.density_floor_rows(values)
+    g.append(ca.vertcat(*floor))
+    nlp = {"x": ca.vertcat(u, t), "f": t, "g": ca.vertcat(*g)}
+    ipopt = {"hessian_approximation": "limited-memory", "max_iter": design.max_iter, "tol": design.tol,
+             "print_level": 0, "sb": "yes"}
+    solver = ca.nlpsol("frame_design", "ipopt", nlp, {"ipopt": ipopt, "print_time": False})
+    warm = ca.nlpsol("frame_design_warm", "ipopt", nlp, {"ipopt": {**ipopt, **WARM_OPTIONS}, "print_time": False})
+    return FrameProblem(space, lo, hi, u0, q0, rows, solver, warm, q.shape[1], len(floor))
+
+
+def run_frame_problem(problem: FrameProblem, constraints: dict, start: FrameRun | None = None) -> FrameRun:
+    """IPOPT on ``problem`` with the constraints' ranges ``constraints`` (bench units): from the baseline,
+    or warm-started from ``start`` (a neighbour's run). Ctrl-C stops it (CasADi would swallow it in
+    IPOPT) and CasADi's native dumps stay off the terminal."""
+    lbg, ubg = problem.bounds_g(constraints)
+    n = len(problem.lo)
+    bounds = {"lbx": np.r_[np.zeros(n), 0.0], "ubx": np.r_[np.ones(n), np.inf], "lbg": lbg, "ubg": ubg}
+    solver = problem.solver if start is None else problem.warm
+    first = {"x0": np.r_[problem.u0, 1.0]} if start is None else {"x0": start.x, "lam_g0": start.lam_g,
+                                                                   "lam_x0": start.lam_x}
+    t0 = time.perf_counter()
+    res = native_call(solver, **first, **bounds)
+    seconds = time.perf_counter() - t0
+    stats = solver.stats()
+    x = np.array(res["x"]).ravel()
+    lo, hi = problem.lo, problem.hi
+    optimum = {name: float(lo[i] + (hi[i] - lo[i]) * x[i]) for i, name in enumerate(problem.space.names)}
+    return FrameRun(stats.get("return_status", "unknown"), int(stats.get("iter_count", 0)), seconds, optimum,
+                    float(res["f"]), x, np.array(res["lam_g"]).ravel(), np.array(res["lam_x"]).ravel())
+
+
+def verify_design(space: FrameSpace, optimum: dict, constraints: dict, v0: float):
+    """A design rebuilt as a frame with its own modes and simulated at the zone's points (exact contact).
+
+    Returns
+    -------
+    (float, dict, FrameModel)
+        The verified worst vibration RMS [m/s]; name -> (value, lower, upper, holds as written) per
+        constraint (bench units); the frame.
+    """
+    model = space.model_at(optimum)
+    worst = float(np.max(measures(run_frame(model, space.zone(), v0)).vibration))
+    numbers = bench_numbers(model)
+    held = {name: (numbers[name], a, b, bool(a <= numbers[name] <= b)) for name, (a, b) in constraints.items()}
+    return worst, held, model
+
+
 def solve_frame(cfg: Config, space: FrameSpace | None = None) -> FrameSolveResult:
     """Solve the frame design problem of ``cfg`` (``model.kind: frame`` with a ``design`` section).
 
@@ -105,54 +245,12 @@ def solve_frame(cfg: Config, space: FrameSpace | None = None) -> FrameSolveResul
     """
     design = cfg.frame_design
     space = check_design(cfg) if space is None else space
-    base = space.base
-    baseline = check_baseline(space)
-    lo = np.array([design.variables[n][0] for n in space.names])
-    hi = np.array([design.variables[n][1] for n in space.names])
-    u = ca.MX.sym("u", len(lo))
-    z = ca.DM(lo) + ca.DM(hi - lo) * u
+    problem = build_frame_problem(cfg, space)
+    run = run_frame_problem(problem, design.constraints)
     v0 = cfg.params.v0
-    q = space.vibration_integrals(z, v0)
-    u0 = (np.array([baseline[n] for n in space.names]) - lo) / (hi - lo)
-    q0 = float(np.max(np.array(ca.Function("q", [u], [q])(u0))))
-    t = ca.MX.sym("t")
-    values = space.values_of(z)
-    g, glo, ghi = [t - q.T / q0], [np.zeros(q.shape[1])], [np.full(q.shape[1], np.inf)]
-    rigid = space.rigid_numbers(values)
-    bench = {"swingweight_kgcm2": rigid["swingweight"] * 1e4, "balance_cm": rigid["balance"] * 100}
-    for name, (a, b) in design.constraints.items():
-        expr = space.ra(values) if name == "ra" else bench[name]
-        g.append(expr)
-        # aim inside the bounds as written, by more than IPOPT's tolerance, so that they hold when checked
-        glo.append([a + INSIDE * max(abs(a), 1.0)])
-        ghi.append([b - INSIDE * max(abs(b), 1.0)])
-    floor = space.density_floor_rows(values)
-    g.append(ca.vertcat(*floor))
-    glo.append(np.full(len(floor), 0.05))
-    ghi.append(np.full(len(floor), np.inf))
-    nlp = {"x": ca.vertcat(u, t), "f": t, "g": ca.vertcat(*g)}
-    opts = {"ipopt": {"hessian_approximation": "limited-memory", "max_iter": design.max_iter, "tol": design.tol,
-                      "print_level": 0, "sb": "yes"}, "print_time": False}
-    solver = ca.nlpsol("frame_design", "ipopt", nlp, opts)
-    start = time.perf_counter()
-    # Ctrl-C stops the solve (CasADi would swallow it in IPOPT) and its native dumps stay off the terminal
-    res = native_call(solver, x0=np.concatenate([u0, [1.0]]), lbx=np.concatenate([np.zeros(len(lo)), [0.0]]),
-                      ubx=np.concatenate([np.ones(len(lo)), [np.inf]]), lbg=np.concatenate(glo),
-                      ubg=np.concatenate(ghi))
-    seconds = time.perf_counter() - start
-    stats = solver.stats()
-    ipopt_status = stats.get("return_status", "unknown")
-    x = np.array(res["x"]).ravel()
-    optimum = {n: float(lo[i] + (hi[i] - lo[i]) * x[i]) for i, n in enumerate(space.names)}
-    model = space.model_at(optimum)
-    xs = space.zone()
-    verified = measures(run_frame(model, xs, v0)).vibration
-    before = measures(run_frame(base, xs, v0)).vibration
-    numbers = _bench_numbers(model)
-    constraints = {name: (numbers[name], a, b, bool(a <= numbers[name] <= b))
-                   for name, (a, b) in design.constraints.items()}
-    worst_nlp = float(np.sqrt(float(res["f"]) * q0 / base.setup.window))
-    solved = ipopt_status in SOLVED and all(c[3] for c in constraints.values())
-    status = ("optimal" if ipopt_status == "Solve_Succeeded" else "acceptable") if solved else "failed"
-    return FrameSolveResult(status, ipopt_status, int(stats.get("iter_count", 0)), seconds, space.names, baseline,
-                            optimum, worst_nlp, float(np.max(verified)), float(np.max(before)), constraints, model, xs)
+    worst, constraints, model = verify_design(space, run.optimum, design.constraints, v0)
+    before = float(np.max(measures(run_frame(space.base, space.zone(), v0)).vibration))
+    solved = run.solved and all(c[3] for c in constraints.values())
+    status = ("optimal" if run.ipopt_status == "Solve_Succeeded" else "acceptable") if solved else "failed"
+    return FrameSolveResult(status, run.ipopt_status, run.iterations, run.seconds, space.names, check_baseline(space),
+                            run.optimum, problem.worst_rms(run.t), worst, before, constraints, model, space.zone())

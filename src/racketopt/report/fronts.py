@@ -144,8 +144,8 @@ def method_of(s) -> str:
     return METHOD_ENDS.format(anchor=anchor, spacing=spacing)
 
 
-def summary_lines(front: Front) -> list[str]:
-    """The table the command prints."""
+def summary_lines(front: Front, caveats_of=None) -> list[str]:
+    """The table the command prints; ``caveats_of(front)`` gives its caveat lines (default :func:`caveat_lines`)."""
     three = front.level_bound is not None
     against = f"{front.quantity} ({front.quantity_unit})"
     if three:
@@ -169,7 +169,7 @@ def summary_lines(front: Front) -> list[str]:
     if three:
         lines.append(f"slope A = d objective / d {front.bound}, slope B = d objective / d {front.level_bound} "
                      "(IPOPT's multipliers)")
-    lines += [f"caveat: {line}" for line in caveat_lines(front)]
+    lines += [f"caveat: {line}" for line in (caveats_of or caveat_lines)(front)]
     return lines
 
 
@@ -290,9 +290,12 @@ def front_heading(cfg) -> str:
     return f"front of {cfg.name}: {text}"
 
 
-def write_interrupted(cfg, points: list, wall_time_s: float, out) -> str:
-    """Write front.json of a front stopped by Ctrl-C (:func:`interrupted_front`, with provenance); returns
-    the line that says so."""
-    write_json(Path(out) / "front.json", {**interrupted_front(cfg, points, wall_time_s), "provenance": provenance(cfg)})
+def write_interrupted(cfg, points: list, wall_time_s: float, out, method: str | None = None) -> str:
+    """Write front.json of a front stopped by Ctrl-C (:func:`interrupted_front`, with provenance; ``method``
+    its words, default :func:`method_of` the config's); returns the line that says so."""
+    record = interrupted_front(cfg, points, wall_time_s)
+    if method is not None:
+        record["method"] = method
+    write_json(Path(out) / "front.json", {**record, "provenance": provenance(cfg)})
     return (f"wrote {out}/front.json (stopped by Ctrl-C; {len(points)} points finished in this process, not "
             "checked for dominance)")
