@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
 
@@ -72,3 +73,51 @@ def test_bounds_that_exclude_the_racket_as_it_is_are_refused_before_the_front(tm
     path = tmp_path / "front.yaml"
     path.write_text(yaml.safe_dump(data))
     assert "stiffness_throat" in _refused(path, tmp_path, capsys)
+
+
+def test_a_frame_design_without_constraints_has_nothing_to_sweep(tmp_path, capsys):
+    data = yaml.safe_load(FRAME.read_text())
+    data["pareto"] = GOOD
+    del data["design"]["constraints"]
+    path = tmp_path / "front.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert "no constraint to sweep" in _refused(path, tmp_path, capsys)
+
+
+def _point(bound, status, objective=None, quantity=None):
+    from racketopt.fronts import FrontPoint
+    return FrontPoint(bound, status, {"mass_ends": 0.5}, None, objective, quantity, None, 3,
+                      message="" if status == "optimal" else "IPOPT did not succeed")
+
+
+def test_ctrl_c_in_a_frame_front_keeps_its_finished_points(tmp_path, capsys, monkeypatch):
+    import racketopt.fronts.frame as frame
+    from racketopt.errors import Interrupted
+    from racketopt.report.frame_fronts import METHOD
+
+    def stopped(cfg, log, space):
+        raise Interrupted([_point(316.0, "optimal", 0.88, 316.0)])
+
+    monkeypatch.setattr(frame, "frame_front", stopped)
+    out = tmp_path / "out"
+    assert main(["pareto", str(_write(tmp_path, GOOD)), "--out", str(out)]) == 130
+    record = json.loads((out / "front.json").read_text())
+    assert record["status"] == "interrupted" and record["method"] == METHOD
+    assert [(p["swingweight_kgcm2_min"], p["objective"]) for p in record["points"]] == [(316.0, 0.88)]
+    assert record["provenance"]["config_name"] == "frame_worst_vibration_pure_drive"
+
+
+def test_a_frame_front_with_fewer_than_two_verified_points_is_exit_3_with_its_files(tmp_path, capsys, monkeypatch):
+    import racketopt.fronts.frame as frame
+    from racketopt.fronts import Front
+
+    def one_good(cfg, log, space):
+        pts = [_point(316.0, "optimal", 0.88, 316.0), _point(318.0, "failed"), _point(320.0, "failed")]
+        return Front(cfg, cfg.pareto.bound, "swingweight_kgcm2", "max", pts, 0.9, 320.0, "m/s", "kg cm^2", 1.0)
+
+    monkeypatch.setattr(frame, "frame_front", one_good)
+    out = tmp_path / "out"
+    assert main(["pareto", str(_write(tmp_path, GOOD)), "--out", str(out)]) == 3
+    err = capsys.readouterr().err
+    assert "1 of 3 points" in err and len(err.strip().splitlines()) == 1
+    assert all((out / f).is_file() for f in ("front.csv", "front.json", "front.png", "designs.png"))

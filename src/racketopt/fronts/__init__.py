@@ -1,5 +1,9 @@
 """Trade-off fronts by the epsilon-constraint method, each point verified as ``solve`` verifies.
 
+A lumped config's front is :func:`pareto_front` (below); a frame config's is
+:func:`frame_front` (:mod:`.frame`: the worst handle vibration against one end of a
+constraint's range, one chain of warm starts on the frame NLP).
+
 The design problem's objective f is minimised while one of its bounds (the config's
 ``pareto.bound``) takes the values of the sweep. The bound is already an NLP parameter of the
 built problem (:func:`racketopt.optimize.nlp.build_problem`), so one IPOPT solver serves a
@@ -34,8 +38,9 @@ modules import one way (the import-linter contract in pyproject.toml), top to bo
 - :mod:`.runs` (IPOPT runs kept for warm starts), :mod:`.rules` (dominance, knee, slopes);
 - :mod:`.points` (:class:`FrontPoint`, :class:`Front`).
 """
+from .frame import frame_front
 from .front import pareto_front
 from .points import Front, FrontPoint
 from .rules import finite_difference_slopes, mark_dominance
 
-__all__ = ["Front", "FrontPoint", "finite_difference_slopes", "mark_dominance", "pareto_front"]
+__all__ = ["Front", "FrontPoint", "finite_difference_slopes", "frame_front", "mark_dominance", "pareto_front"]

@@ -91,6 +91,15 @@ def _mark_inactive(points: list[FrontPoint], sense: float) -> None:
             p.message = "the bound is not active here: the design goes beyond it"
 
 
+def _run(problem: FrameProblem, ranges: dict, start: FrameRun | None = None) -> FrameRun | None:
+    """:func:`~racketopt.optimize.frame_solve.run_frame_problem`, None where CasADi raises (an evaluation
+    IPOPT could not recover from): the point fails, the front goes on."""
+    try:
+        return run_frame_problem(problem, ranges, start)
+    except RuntimeError:
+        return None
+
+
 def frame_front(cfg: Config, log=print, space=None) -> Front:
     """The front of a frame config's worst handle vibration against its ``pareto.bound`` (module docstring).
 
@@ -111,13 +120,15 @@ def frame_front(cfg: Config, log=print, space=None) -> Front:
     try:
         for i, value in enumerate(values):
             ranges = swept_ranges(cfg, value)
-            run = run_frame_problem(problem, ranges, previous) if previous is not None else None
+            run = _run(problem, ranges, previous) if previous is not None else None
             if run is None or not run.solved:                    # no neighbour, or its warm start failed
-                cold = run_frame_problem(problem, ranges)
-                run = cold if cold.solved or run is None else run
-            point = frame_point(cfg, problem, value, run)
+                cold = _run(problem, ranges)
+                run = cold if cold is not None and (cold.solved or run is None) else run
+            point = frame_point(cfg, problem, value, run) if run is not None else FrontPoint(
+                value, "failed", {}, cfg.params, None, None, None, 0,
+                message="IPOPT stopped with an error from the neighbour and from the baseline")
             points.append(point)
-            previous = run if run.solved else previous
+            previous = run if run is not None and run.solved else previous
             log(f"  point {i + 1}/{len(values)}: {bound} = {value:g}: " + point_text(point, record))
     except KeyboardInterrupt:
         raise Interrupted(points) from None
