@@ -229,6 +229,33 @@ def test_fuzz_pareto_sections_give_finite_sweeps_or_one_line(tmp_path_factory, c
     assert time.perf_counter() - t0 < CHECK_BUDGET
 
 
+FRAME_FRONT = load(CONFIGS / "pareto_frame_pure_drive.yaml").raw
+FRAME_PARETO_KEYS = ["pareto.bound", "pareto.from", "pareto.to", "pareto.points", "pareto.spacing", "pareto.levels",
+                     "pareto", "design.constraints", "design.constraints.swingweight_kgcm2",
+                     "design.constraints.balance_cm"]
+
+
+@CHECKS
+@given(raw=_mutated(FRAME_FRONT, FRAME_PARETO_KEYS))
+def test_fuzz_frame_pareto_sections_give_sweeps_inside_their_range_or_one_line(raw):
+    t0 = time.perf_counter()
+    try:
+        cfg = from_dict(raw, source="fuzz.yaml")
+    except (ConfigError, ParameterError) as exc:
+        _one_config_error(exc, "fuzz.yaml")
+    else:
+        event("valid" if cfg.pareto is not None else "valid, no front")
+        if cfg.pareto is not None:
+            s = cfg.pareto
+            name, _, side = s.bound.rpartition("_")
+            lower, upper = cfg.frame_design.constraints[name]
+            assert side in ("min", "max") and s.level_bound is None and s.spacing == "even" and not s.to_best
+            assert 2 <= s.points == len(s.values) <= 201
+            assert all(math.isfinite(v) and 0 <= v <= 1e4 for v in s.values)
+            assert all(v < upper for v in s.values) if side == "min" else all(v > lower for v in s.values)
+    assert time.perf_counter() - t0 < CHECK_BUDGET
+
+
 # ------------------------------------------------------------- lead and spec constraints
 
 LEAD_KEYS = ["design.variables.lead_g", "design.variables.lead_g.12_oclock", "design.variables.lead_g.throat",
