@@ -47,7 +47,7 @@ from ..config.design import bound_quantity, bound_sense, objective_unit
 from ..config.schema import Config
 from ..errors import Interrupted, SolveError
 from ..optimize.workers import worker_count, worker_pool
-from .chains import Baseline, _point, baseline_of, chains, extend_chains, run_stage, solve_chain
+from .chains import Baseline, verified_point, baseline_of, chains, extend_chains, run_stage, solve_chain
 from .ends import anchored_end, far_end, first_end, same_design
 from .points import Front, FrontPoint, point_text
 from .rules import finite_difference_slopes, mark_dominance
@@ -156,12 +156,12 @@ def bisect_gap(cfg: Config, scale: float, spot_level: float, value: float, lower
         cold = front_problem(cfg, scale)
         runs = [r for r in [cold_run(cold, z_of(cold, upper.design), p_values, 0)] if r is not None]
     if not runs:
-        return _point(cfg, problem, spot_level, cell, None)
+        return verified_point(cfg, problem, spot_level, cell, None)
     best = min(runs, key=lambda r: r.objective)  # the first of equal objectives: from the lower neighbour
     for name, n in (("upper", upper), ("lower", lower)):
         if n is not None and same_design(cfg, best.design, n.design):
             return name
-    return _point(cfg, problem, spot_level, cell, best)
+    return verified_point(cfg, problem, spot_level, cell, best)
 
 
 def _picks(nodes: list[Node], span: float, n: int) -> list[int]:
@@ -207,7 +207,7 @@ def _bisections(cfg: Config, base: Baseline, nodes: list[Node], sense: float, sp
         results = stage(([pending[1]] if pending is not None else []) + calls)
         far_node = None
         if pending is not None:
-            last = results.pop(0) or _point(cfg, None, base.spot_level, {cfg.pareto.bound: pending[0]}, None)
+            last = results.pop(0) or verified_point(cfg, None, base.spot_level, {cfg.pareto.bound: pending[0]}, None)
             far_node, pending = node_of(last, sense, tol=MIN_GAP * span), None
             log(f"  far end, {cfg.pareto.bound} = {last.bound:g}: " + point_text(last, bound_quantity(
                 cfg.pareto.bound)[0]))

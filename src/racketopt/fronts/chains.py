@@ -4,7 +4,7 @@ A chain runs through "cells" (the values of the swept bounds at a point): its fi
 a multi-start solve (or a warm start from a neighbour's solution), each next point starts from
 the one before's primal-dual solution, and a point whose warm start fails is tried again from
 the neighbour's design and the problem's starts. Each point is verified as ``solve`` verifies
-(:func:`_point`). :func:`even_front` is the front of two objectives at evenly spaced values: two
+(:func:`verified_point`). :func:`even_front` is the front of two objectives at evenly spaced values: two
 chains, one from each end toward the middle, carried across it where better
 (:func:`extend_chains`). The grid (:mod:`.grid`) and the fronts solved from their ends
 (:mod:`.ends`, :mod:`.adaptive`) build on the same pieces.
@@ -56,7 +56,7 @@ def solve_chain(cfg: Config, scale: float, spot_level: float, cells: list[dict[s
                 tries = list(starts) if previous is None else [z_of(problem, previous.design), *starts]
                 runs = [r for r in (cold_run(problem, z0, p_values, first + i) for z0 in tries) if r is not None]
                 run = min(runs, key=lambda r: r.objective) if runs else None
-            points.append(_point(cfg, problem, spot_level, cell, run))
+            points.append(verified_point(cfg, problem, spot_level, cell, run))
             previous = run if run is not None else previous
     except KeyboardInterrupt:
         raise Interrupted(points) from None
@@ -69,7 +69,7 @@ def _chain(cfg: Config, scale: float, spot_level: float, values: list[float], fi
     return solve_chain(cfg, scale, spot_level, [{cfg.pareto.bound: v} for v in values], first)
 
 
-def _point(cfg: Config, problem, spot_level: float, cell: dict[str, float], run) -> FrontPoint:
+def verified_point(cfg: Config, problem, spot_level: float, cell: dict[str, float], run) -> FrontPoint:
     """The verified front point of one NLP solution (``run``; None: IPOPT did not succeed) at ``cell``."""
     names = list(cell)
     value, level = cell[names[0]], (cell[names[1]] if len(names) > 1 else None)
@@ -158,7 +158,7 @@ def extend_chains(cfg: Config, scale: float, spot_level: float, points: list[Fro
             current = points[i].run
             if run is None or (current is not None and run.objective >= current.objective * (1 - 1e-9)):
                 break
-            candidate = _point(cfg, warm, spot_level, cell, run)
+            candidate = verified_point(cfg, warm, spot_level, cell, run)
             if candidate.status != "optimal":
                 break
             points[i] = candidate

@@ -27,7 +27,7 @@ import numpy as np
 from ..config.design import bound_sense
 from ..config.schema import Config
 from ..optimize.solver import first_start, starting_points
-from .chains import _point
+from .chains import verified_point
 from .points import FrontPoint
 from .runs import anchor_run, cold_run, front_problem, p_values_at, z_of
 
@@ -60,7 +60,7 @@ def start_here(cfg: Config, scale: float, spot_level: float, value: float, z0, i
     problem = front_problem(cfg, scale)
     cell = {cfg.pareto.bound: value}
     run = cold_run(problem, z0, p_values_at(problem, cell), index)
-    return None if run is None else _point(cfg, problem, spot_level, cell, run)
+    return None if run is None else verified_point(cfg, problem, spot_level, cell, run)
 
 
 def screened_at(cfg: Config, scale: float, value: float) -> np.ndarray:
@@ -99,7 +99,7 @@ def first_end(cfg: Config, scale: float, spot_level: float, stage,
     seeds = distinct_points(cfg, points)
     log(f"  first end, {cfg.pareto.bound} = {value:g}: {len(points)} starts, {len(seeds)} distinct local optima")
     if not seeds:
-        return _point(cfg, front_problem(cfg, scale), spot_level, {cfg.pareto.bound: value}, None), []
+        return verified_point(cfg, front_problem(cfg, scale), spot_level, {cfg.pareto.bound: value}, None), []
     return seeds[0], seeds
 
 
@@ -152,7 +152,7 @@ def far_end(cfg: Config, scale: float, spot_level: float, seeds: list[FrontPoint
     if cfg.pareto.to_best:
         value, (fn, args) = anchored_end(cfg, scale, spot_level, seeds, stage, log)
         point = fn(*args)
-        return value, point or _point(cfg, None, spot_level, {cfg.pareto.bound: value}, None)
+        return value, point or verified_point(cfg, None, spot_level, {cfg.pareto.bound: value}, None)
     value = cfg.pareto.values[-1]
     points = [p for p in stage([(point_from, (cfg, scale, spot_level, value, s.run.design)) for s in seeds])
               if p is not None]
@@ -162,6 +162,6 @@ def far_end(cfg: Config, scale: float, spot_level: float, seeds: list[FrontPoint
         starts = starting_points(cfg, problem, p_values)
         found = distinct_points(cfg, stage([(start_here, (cfg, scale, spot_level, value, z0, i))
                                             for i, z0 in enumerate(starts)]))
-        return value, found[0] if found else _point(cfg, problem, spot_level, {cfg.pareto.bound: value}, None)
+        return value, found[0] if found else verified_point(cfg, problem, spot_level, {cfg.pareto.bound: value}, None)
     return value, min(points, key=lambda p: p.run.objective)
 

@@ -22,7 +22,7 @@ from ..errors import BadInput
 from ..model.frame.model import FrameModel
 from ..simulation.frame_runs import run_frame
 from ..simulation.numeric import native_call
-from .frame_nlp import FrameSpace
+from .frame_nlp import DENSITY_FLOOR, FrameSpace
 
 #: How far inside a written bound the NLP aims, relative to the bound: the verification checks the
 #: bound as written, and IPOPT's own tolerance would land an active bound on either side of it.
@@ -113,8 +113,12 @@ class FrameProblem:
         The baseline's worst squared-vibration integral [m²/s] (the objective's scale).
     rows : dict
         Constraint name -> its row of ``g``.
-    solver, warm : casadi.Function
-        IPOPT from a start, and IPOPT warm-started from a neighbour's primal-dual solution.
+    solver : casadi.Function
+        IPOPT from a start.
+    nlp, ipopt : dict
+        The NLP's expressions and IPOPT's options (for the warm-started solver, :meth:`warm`).
+    n_zone, n_floor : int
+        Rows of ``g`` of the zone's points and of the density's floor.
     """
 
     space: FrameSpace
@@ -124,9 +128,18 @@ class FrameProblem:
     q0: float
     rows: dict
     solver: object
-    warm: object
+    nlp: dict
+    ipopt: dict
     n_zone: int
     n_floor: int
+    _warm: object = None
+
+    def warm(self):
+        """IPOPT warm-started from a neighbour's primal-dual solution (:data:`WARM_OPTIONS`), built on first use."""
+        if self._warm is None:
+            self._warm = ca.nlpsol("frame_design_warm", "ipopt", self.nlp,
+                                   {"ipopt": {**self.ipopt, **WARM_OPTIONS}, "print_time": False})
+        return self._warm
 
     def worst_rms(self, t: float) -> float:
         """The worst vibration RMS [m/s] of the NLP's objective ``t``."""
@@ -142,7 +155,7 @@ class FrameProblem:
             # aim inside the bounds as written, by more than IPOPT's tolerance, so that they hold when checked
             glo.append([a + INSIDE * max(abs(a), 1.0)])
             ghi.append([b - INSIDE * max(abs(b), 1.0)])
-        glo.append(np.full(self.n_floor, 0.05))
+        glo.append(np.full(self.n_floor, DENSITY_FLOOR))
         ghi.append(np.full(self.n_floor, np.inf))
         return np.concatenate(glo), np.concatenate(ghi)
 
@@ -197,8 +210,7 @@ def build_frame_problem(cfg: Config, space: FrameSpace) -> FrameProblem:
     ipopt = {"hessian_approximation": "limited-memory", "max_iter": design.max_iter, "tol": design.tol,
              "print_level": 0, "sb": "yes"}
     solver = ca.nlpsol("frame_design", "ipopt", nlp, {"ipopt": ipopt, "print_time": False})
-    warm = ca.nlpsol("frame_design_warm", "ipopt", nlp, {"ipopt": {**ipopt, **WARM_OPTIONS}, "print_time": False})
-    return FrameProblem(space, lo, hi, u0, q0, rows, solver, warm, q.shape[1], len(floor))
+    return FrameProblem(space, lo, hi, u0, q0, rows, solver, nlp, ipopt, q.shape[1], len(floor))
 
 
 def run_frame_problem(problem: FrameProblem, constraints: dict, start: FrameRun | None = None) -> FrameRun:
@@ -208,7 +220,7 @@ def run_frame_problem(problem: FrameProblem, constraints: dict, start: FrameRun 
     lbg, ubg = problem.bounds_g(constraints)
     n = len(problem.lo)
     bounds = {"lbx": np.r_[np.zeros(n), 0.0], "ubx": np.r_[np.ones(n), np.inf], "lbg": lbg, "ubg": ubg}
-    solver = problem.solver if start is None else problem.warm
+    solver = problem.solver if start is None else problem.warm()
     first = {"x0": np.r_[problem.u0, 1.0]} if start is None else {"x0": start.x, "lam_g0": start.lam_g,
                                                                    "lam_x0": start.lam_x}
     t0 = time.perf_counter()

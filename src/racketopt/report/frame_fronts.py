@@ -48,7 +48,8 @@ def objective_words(cfg) -> str:
 
 def front_caveats(front: Front) -> dict:
     """Per traded quantity its caveat or None (:mod:`racketopt.config.caveats`: the frame model has none today)."""
-    return {"objective": caveats(front.cfg).get("vibration"), front.quantity: quantity_caveat(front.cfg, front.quantity)}
+    cfg = front.cfg
+    return {"objective": caveats(cfg).get("vibration"), front.quantity: quantity_caveat(cfg, front.quantity)}
 
 
 def frame_front_dict(front: Front) -> dict:
@@ -75,7 +76,8 @@ def frame_labels(front: Front) -> dict:
     words, unit = WORDS[front.quantity], AXIS_UNITS[front.quantity]
     marks = {name: f" — {tag(text)}" if text else "" for name, text in front_caveats(front).items()}
     return {"quantity": f"verified {words} [{unit}]{marks[front.quantity]}",
-            "objective": f"verified {objective_words(cfg)}\n[m/s RMS]{marks['objective']}".replace(" over ", "\nover ", 1),
+            "objective": (f"verified {objective_words(cfg)}\n[m/s RMS]{marks['objective']}"
+                          .replace(" over ", "\nover ", 1)),
             "caveats": [f"{k}: {v}" for k, v in front_caveats(front).items() if v],
             "title": f"{cfg.name}: trade-off front (frame model)", "objective_in_krad": False,
             "bound": f"{words} {front.bound.rpartition('_')[2]} bound [{unit}]", "slope_unit": f"[m/s per {unit}]"}
