@@ -155,3 +155,29 @@ def test_the_shipped_front_of_three_objectives_is_the_two_objective_configs_prob
     assert set(c3) == set(c2) | {"hand_force"} and all(c3[k] == c2[k] for k in ("total_mass", "frequencies"))
     s = load(ROOT / "configs" / "pareto_vibration_power_shock.yaml").pareto
     assert set(s.bounds) == {"rebound_speed_min", "hand_force_max"} and s.size <= 20
+
+
+# ------------------------------------------------------------------------------ a frame config's front
+
+FRAME_FRONT = ROOT / "configs" / "pareto_frame_pure_drive.yaml"
+
+
+def test_a_frame_front_sweeps_either_end_of_each_constraint_range():
+    from racketopt.config.pareto_section import frame_bound_names
+
+    cfg = load(FRAME_FRONT)
+    assert cfg.kind == "frame" and cfg.design is None
+    assert frame_bound_names(cfg.frame_design) == ["swingweight_kgcm2_min", "swingweight_kgcm2_max",
+                                                   "balance_cm_min", "balance_cm_max"]
+    assert cfg.pareto.bound == "swingweight_kgcm2_min"
+    assert cfg.pareto.values == (312.0, 314.0, 316.0, 318.0, 320.0)   # from 312 to 320 in 5 even steps
+    assert cfg.pareto.level_bound is None and cfg.pareto.spacing == "even" and not cfg.pareto.to_best
+
+
+def test_a_frame_fronts_upper_end_swept_down_to_just_above_the_lower_end_is_taken():
+    data = yaml.safe_load(FRAME_FRONT.read_text())
+    data["pareto"] = {"bound": "balance_cm_max", "from": 33.5, "to": 32.51, "points": 2}
+    assert loads(yaml.safe_dump(data)).pareto.values == (33.5, 32.51)
+    data["pareto"]["to"] = 32.5                     # the range's lower end itself leaves no room
+    with pytest.raises(ConfigError, match=r"pareto.to: .*above the range's lower end, 32.5"):
+        loads(yaml.safe_dump(data))
