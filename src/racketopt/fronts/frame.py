@@ -48,17 +48,19 @@ def swept_ranges(cfg: Config, value: float) -> dict:
     return {**cfg.frame_design.constraints, name: (value, upper) if side == "min" else (lower, value)}
 
 
-def slope_of(problem: FrameProblem, run: FrameRun, name: str) -> float:
+def slope_of(problem: FrameProblem, run: FrameRun, name: str) -> float | None:
     """``d worst / d bound`` [m/s per the bound's unit] from IPOPT's multiplier of the swept row.
 
     The NLP's objective is ``t``, the worst squared-vibration integral over the baseline's
     (``worst = sqrt(t q0 / window)``), and ``d t* / d bound = -lam_g`` of the row (either end of its
-    range: CasADi's multiplier is positive on an active upper end, negative on a lower one)."""
+    range: CasADi's multiplier is positive on an active upper end, negative on a lower one); None where it has
+    none (no vibration, or a multiplier that is not a number)."""
     worst = problem.worst_rms(run.t)
-    if worst <= 0:
-        return float("nan")
+    if not worst > 0:                                  # no vibration: the square root has no slope (None, not nan)
+        return None
     dworst_dt = problem.q0 / (2.0 * problem.space.base.setup.window * worst)
-    return float(-run.lam_g[problem.rows[name]] * dworst_dt)
+    slope = float(-run.lam_g[problem.rows[name]] * dworst_dt)
+    return slope if np.isfinite(slope) else None
 
 
 def frame_point(cfg: Config, problem: FrameProblem, value: float, run: FrameRun) -> FrontPoint:
