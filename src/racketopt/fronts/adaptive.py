@@ -1,6 +1,6 @@
 """A front of two objectives with its points placed along it (``pareto.spacing: adaptive``).
 
-The two ends come first (:mod:`racketopt.optimize.pareto_ends`). Every design of the front
+The two ends come first (:mod:`racketopt.fronts.ends`). Every design of the front
 answers a stretch of the swept bound: solved with the bound at e, its bounded quantity is q,
 and it stays the optimum for every bound value between e and q (a tighter bound that it
 already meets leaves it optimal): the stretch where the bound is not active. Between two
@@ -31,7 +31,7 @@ after :data:`SOLVES_PER_POINT` x ``pareto.points`` solves.
 A round's bisections are independent and share the worker processes
 (``design.solver.workers``); a round has :data:`ROUND` of them whatever the number of
 processes, and a run's result does not depend on the runs before it on the same problem
-(:func:`racketopt.optimize.pareto_runs.front_problem`), so the front is the same in one process
+(:func:`racketopt.fronts.runs.front_problem`), so the front is the same in one process
 or several. Every point is verified as ``solve`` verifies.
 """
 
@@ -46,11 +46,12 @@ import numpy as np
 from ..config.design import bound_quantity, bound_sense, objective_unit
 from ..config.schema import Config
 from ..errors import Interrupted, SolveError
-from .pareto import Baseline, Front, FrontPoint, _point, baseline_of, chains, extend_chains, point_text, run_stage, solve_chain
-from .pareto_ends import anchored_end, far_end, first_end, same_design
-from .pareto_rules import finite_difference_slopes, mark_dominance
-from .pareto_runs import WARM_START, Run, cold_run, front_problem, p_values_at, warm_run, z_of
-from .workers import worker_count, worker_pool
+from ..optimize.workers import worker_count, worker_pool
+from .chains import Baseline, verified_point, baseline_of, chains, extend_chains, run_stage, solve_chain
+from .ends import anchored_end, far_end, first_end, same_design
+from .points import Front, FrontPoint, point_text
+from .rules import finite_difference_slopes, mark_dominance
+from .runs import WARM_START, Run, cold_run, front_problem, p_values_at, warm_run, z_of
 
 #: Gaps bisected per round (fixed, so that the front does not depend on the number of processes).
 ROUND = 2
@@ -155,12 +156,12 @@ def bisect_gap(cfg: Config, scale: float, spot_level: float, value: float, lower
         cold = front_problem(cfg, scale)
         runs = [r for r in [cold_run(cold, z_of(cold, upper.design), p_values, 0)] if r is not None]
     if not runs:
-        return _point(cfg, problem, spot_level, cell, None)
+        return verified_point(cfg, problem, spot_level, cell, None)
     best = min(runs, key=lambda r: r.objective)  # the first of equal objectives: from the lower neighbour
     for name, n in (("upper", upper), ("lower", lower)):
         if n is not None and same_design(cfg, best.design, n.design):
             return name
-    return _point(cfg, problem, spot_level, cell, best)
+    return verified_point(cfg, problem, spot_level, cell, best)
 
 
 def _picks(nodes: list[Node], span: float, n: int) -> list[int]:
@@ -206,7 +207,7 @@ def _bisections(cfg: Config, base: Baseline, nodes: list[Node], sense: float, sp
         results = stage(([pending[1]] if pending is not None else []) + calls)
         far_node = None
         if pending is not None:
-            last = results.pop(0) or _point(cfg, None, base.spot_level, {cfg.pareto.bound: pending[0]}, None)
+            last = results.pop(0) or verified_point(cfg, None, base.spot_level, {cfg.pareto.bound: pending[0]}, None)
             far_node, pending = node_of(last, sense, tol=MIN_GAP * span), None
             log(f"  far end, {cfg.pareto.bound} = {last.bound:g}: " + point_text(last, bound_quantity(
                 cfg.pareto.bound)[0]))
@@ -233,7 +234,7 @@ def even_between(cfg: Config, base: Baseline, first: FrontPoint, last: FrontPoin
                  log=print) -> list[FrontPoint]:
     """The points of an evenly spaced sweep from ``first`` to ``last`` (at ``end``): two chains of warm
     starts from the two ends toward the middle, carried across it where better
-    (:func:`racketopt.optimize.pareto.extend_chains`)."""
+    (:func:`racketopt.fronts.chains.extend_chains`)."""
     values = cfg.pareto.sweep_to(end)
     (low, _), (high, _) = chains(values)
     bound = cfg.pareto.bound
