@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from ..config import METHODS, ConfigError, ModelSpec, ParameterError, Params, load as load_config, read_text
+from ..config.frame_section import KINDS
 from ..config.schema import parse_model
 from ..config.limits import (MAX_FIT_BAND, MAX_FIT_GRID, MAX_FIT_SAMPLES, MAX_ITERATIONS, MAX_MEASURED,
                              MAX_MEASUREMENTS, MAX_STARTS, SIGMA_RELATIVE)
@@ -366,6 +367,9 @@ def _load_template(tree: Tree, base_dir: Path, spec: ModelSpec, smoothing: float
         raise tree.error("template", "give the path of a config (relative to the measurement file)")
     path = _path(tree, "template", value, base_dir)
     template = load_config(path)  # its own errors name the template file
+    if template.kind == "frame":
+        raise tree.error("template", f"{path.name} is a frame config (model.kind: frame): give model.kind: frame in "
+                         "this file for the frame's own fit (docs/frame.md, section 7)")
     try:
         config_data(template, "check", "", spec, smoothing, params)
     except ConfigError as exc:
@@ -373,8 +377,11 @@ def _load_template(tree: Tree, base_dir: Path, spec: ModelSpec, smoothing: float
     return template, str(path)
 
 
-def loads_measurements(text: str, source: str = "<string>", base_dir=None, name: str | None = None) -> MeasurementSet:
+def loads_measurements(text: str, source: str = "<string>", base_dir=None, name: str | None = None):
     """Parse a measurement file from YAML text (CSV and template paths relative to ``base_dir``).
+
+    With ``model.kind: frame`` the file is the frame's (:mod:`.frame_loading`) and the result a
+    :class:`~.frame_measurements.FrameMeasurementSet`; otherwise a :class:`MeasurementSet`.
 
     Parameters
     ----------
@@ -404,6 +411,11 @@ def loads_measurements(text: str, source: str = "<string>", base_dir=None, name:
     description = tree.data.get("description", "")
     if not isinstance(description, str):
         raise tree.error("description", "must be text")
+    model = tree.data.get("model")
+    if isinstance(model, dict) and "kind" in model:
+        if choice(tree, "model.kind", model["kind"], KINDS) == "frame":  # the frame's own fit (docs/frame.md)
+            from .frame_loading import frame_measurements
+            return frame_measurements(tree, base_dir, set_name, description)
     spec, smoothing, params = parse_model(tree)
 
     fit = tree.data.get("fit")
@@ -445,8 +457,11 @@ def loads_measurements(text: str, source: str = "<string>", base_dir=None, name:
         template=template, template_path=template_path, raw=tree.data)
 
 
-def load_measurements(path) -> MeasurementSet:
+def load_measurements(path):
     """Load and validate a measurement file (YAML); CSV files are read relative to it.
+
+    A :class:`MeasurementSet`, or with ``model.kind: frame`` a
+    :class:`~.frame_measurements.FrameMeasurementSet`.
 
     Parameters
     ----------

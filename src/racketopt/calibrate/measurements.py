@@ -182,6 +182,8 @@ class MeasurementSet:
     template_path: str | None = None
     raw: dict = field(default_factory=dict, repr=False)
 
+    kind = "lumped"  # the model fitted (a frame file is a FrameMeasurementSet)
+
     @property
     def n_data(self) -> int:
         """Number of residuals."""

@@ -15,6 +15,8 @@ key                    meaning                                                  
 ``window_ms``          the window over which the handle's vibration is read       30 ms
 ``samples``            output samples over the window                            1500
 ``rtol``, ``atol``     CVODES tolerances (atol in the states' SI units)           1e-7, 1e-10
+``hand_stiffness``     the grip's total stiffness [N/m] (docs/frame.md, sec. 3)   2e4
+``hand_damping``       the grip's total damping [N s/m]                           60
 =====================  =========================================================  ===========
 
 Beyond each key's range, these limits tie the keys to what a run needs and holds (each refused
@@ -47,7 +49,7 @@ from .yamltree import Tree, choice, number, section
 KINDS = ("lumped", "frame")
 HANDS = ("held", "free")
 FRAME_KEYS = ("hand", "elements", "bending_modes", "damping_ratio", "stiffness_factors", "window_ms", "samples",
-              "rtol", "atol")
+              "rtol", "atol", "hand_stiffness", "hand_damping")
 REGIONS = ("handle", "throat", "head")
 #: Ball speeds [m/s] the frame model takes (the module's notes).
 FRAME_V0 = (1.0, 80.0)
@@ -57,6 +59,12 @@ MIN_WINDOW_MS = 20.0
 MAX_SAMPLE_INTERVAL_MS = 0.25
 #: Most (bending_modes + 4) x samples: the states a sweep holds per point (1 GB over its 81 points).
 MAX_FRAME_STATE_SAMPLES = 200_000
+#: The grip's total stiffness [N/m] and damping [N s/m] (assumptions: docs/frame.md, section 3).
+HAND_STIFFNESS = 2.0e4
+HAND_DAMPING = 60.0
+#: Their ranges: from a light touch to a grip far stiffer than a hand's tissue.
+HAND_STIFFNESS_RANGE = (1.0e2, 1.0e6)
+HAND_DAMPING_RANGE = (0.0, 1.0e4)
 
 
 @dataclass(frozen=True)
@@ -79,6 +87,8 @@ class FrameSetup:
         Output intervals over the window.
     rtol, atol : float
         CVODES tolerances (atol in the states' SI units).
+    hand_stiffness, hand_damping : float
+        The grip's total stiffness [N/m] and damping [N s/m] (used when ``hand`` is ``held``).
     """
 
     hand: str = "held"
@@ -90,6 +100,8 @@ class FrameSetup:
     samples: int = 1500
     rtol: float = 1e-7
     atol: float = 1e-10
+    hand_stiffness: float = HAND_STIFFNESS
+    hand_damping: float = HAND_DAMPING
 
 
 def parse_kind(tree: Tree, model: dict, has_sheet: bool) -> str:
@@ -143,6 +155,10 @@ def parse_frame(tree: Tree, model: dict, kind: str) -> FrameSetup | None:
         samples=samples,
         rtol=number(tree, "model.frame.rtol", f.get("rtol", d.rtol), minimum=1e-14, maximum=1e-2),
         atol=number(tree, "model.frame.atol", f.get("atol", d.atol), minimum=1e-16, maximum=1e-3),
+        hand_stiffness=number(tree, "model.frame.hand_stiffness", f.get("hand_stiffness", d.hand_stiffness),
+                              minimum=HAND_STIFFNESS_RANGE[0], maximum=HAND_STIFFNESS_RANGE[1]),
+        hand_damping=number(tree, "model.frame.hand_damping", f.get("hand_damping", d.hand_damping),
+                            minimum=HAND_DAMPING_RANGE[0], maximum=HAND_DAMPING_RANGE[1]),
     )
 
 

@@ -9,7 +9,7 @@ barely moves: the spring sets the slow return, the dashpot the loss of the frame
 into the hand.
 
 The totals (:data:`GRIP_STIFFNESS`, :data:`GRIP_DAMPING`) and their sources are in
-docs/frame.md. A free racket (``model.hand: free``) has neither.
+docs/frame.md. A free racket (``model.frame.hand: free``) has neither.
 """
 
 from __future__ import annotations
@@ -18,14 +18,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...config.frame_section import HAND_DAMPING, HAND_STIFFNESS
 from .beam import Beam
 
 #: Where the hand holds the handle [m from the butt].
 GRIP_START = 0.01
 GRIP_END = 0.11
-#: Total grip stiffness [N/m] and damping [N s/m] over the hand's length.
-GRIP_STIFFNESS = 2.0e4
-GRIP_DAMPING = 60.0
+#: Total grip stiffness [N/m] and damping [N s/m] over the hand's length (``model.frame.hand_stiffness``,
+#: ``hand_damping`` change them).
+GRIP_STIFFNESS = HAND_STIFFNESS
+GRIP_DAMPING = HAND_DAMPING
 
 
 @dataclass(frozen=True)

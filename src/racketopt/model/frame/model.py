@@ -141,7 +141,9 @@ class FrameModel:
     @cached_property
     def grip(self) -> Grip | None:
         """The hand, or None for a free racket."""
-        return Grip() if self.setup.hand == "held" else None
+        if self.setup.hand != "held":
+            return None
+        return Grip(stiffness=self.setup.hand_stiffness, damping=self.setup.hand_damping)
 
     @cached_property
     def dynamics(self) -> FrameDynamics:
