@@ -140,7 +140,8 @@ def _measurement(tree: Tree, kind: str, key: str, item: dict, index: int, cfg) -
         raise tree.error(f"{key}.value", f"{value:g} {unit} is outside {low:g}-{high:g} {unit}{hint}")
     sigma = _sigma(tree, key, item, value)
     hand = choice(tree, f"{key}.hand", item.get("hand", cfg.frame.hand), HANDS)
-    what = {"frequencies": "frequency", "decay_time": "decay time"}.get(kind, kind.replace("_", " "))
+    what = {"frequencies": "frequency", "decay_time": "decay time", "e_apparent": "e_A"}.get(
+        kind, kind.replace("_", " "))
     if kind in ("frequencies", "decay_time"):
         mode = int(number(tree, f"{key}.mode", item.get("mode", 1), integer=True, minimum=1))
         if mode > cfg.frame.bending_modes:
@@ -159,7 +160,8 @@ def _measurement(tree: Tree, kind: str, key: str, item: dict, index: int, cfg) -
     if not top - 1e-9 <= from_tip <= bottom + 1e-9:
         raise tree.error(f"{key}.from_tip_cm", f"{from_tip:g} cm from the tip is off the strung face ({top:.1f} to "
                          f"{bottom:.1f} cm from the tip)")
-    label = _label(tree, key, item, f"{what} {index + 1}, {v0:g} m/s at {from_tip:g} cm ({value:g} {unit})")
+    shown = f"{value:g}" if unit == "-" else f"{value:g} {unit}"
+    label = _label(tree, key, item, f"{what} {index + 1}, {v0:g} m/s at {from_tip:.1f} cm ({shown})")
     return FrameMeasurement(kind, label, key, value, sigma, hand, v0=v0, from_tip_cm=from_tip)
 
 

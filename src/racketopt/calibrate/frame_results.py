@@ -141,7 +141,8 @@ def fitted_frame(ms: FrameMeasurementSet, q: np.ndarray) -> dict:
     return {"stiffness_scale_n_m2": float(model.shape.stiffness_scale),
             "stiffness_factors": dict(zip(("handle", "throat", "head"), map(float, setup.stiffness_factors))),
             "free_frequencies_hz": [float(f) for f in model.modes.frequencies_hz[:3]],
-            "held_frequencies_hz": [float(f) for f in held_f[:3]], "held_damping_ratios": [float(z) for z in held_zeta[:3]],
+            "held_frequencies_hz": [float(f) for f in held_f[:3]],
+            "held_damping_ratios": [float(z) for z in held_zeta[:3]],
             "damping_ratio": float(setup.damping_ratio), "hand_stiffness_n_m": float(setup.hand_stiffness),
             "hand_damping_n_s_m": float(setup.hand_damping), "ra": float(model.ra()),
             "node_from_tip_cm": float(model.node_from_tip() * 100), "fitted": sorted(v)}
@@ -227,7 +228,7 @@ def assemble(ms: FrameMeasurementSet, best: FrameStart, outcomes: list, status: 
 
 def failed_result(ms: FrameMeasurementSet, outcomes: list, message: str, wall: float,
                   status: str = "failed") -> FrameFitResult:
-    """A fit without model values (``failed``, or ``interrupted`` by Ctrl-C): the measurements and starts as they are."""
+    """A fit without model values (``failed``, or ``interrupted`` by Ctrl-C): the measurements, the starts."""
     names = [fp.name for fp in ms.parameters]
     missing = np.full(len(names), np.nan)
     what = "was stopped by Ctrl-C" if status == "interrupted" else "failed"

@@ -95,7 +95,7 @@ def _impact_point(cfg, args) -> float:
 
 
 #: The commands that take a frame config (``model.kind: frame``); the others refuse one (docs/frame.md, section 7).
-FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve")
+FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve", "fit")
 
 
 def lumped_only(cfg, command: str):
@@ -366,12 +366,17 @@ def cmd_batch(args) -> int:
 
 
 def cmd_fit(args) -> int:
-    """Exit codes: 0 converged, 3 not converged (the files are still written)."""
-    from ..calibrate import fit, load_measurements, summary_table, write_outputs
+    """Exit codes: 0 converged, 3 not converged (the files are still written). A measurement file with
+    ``model.kind: frame`` fits the frame (:func:`racketopt.calibrate.frame_fit.fit_frame`, docs/frame.md)."""
+    from ..calibrate import load_measurements
 
     ms = load_measurements(args.measurements)
-    if ms.template is not None:
-        lumped_only(ms.template, "fit")
+    if ms.kind == "frame":  # model.kind: frame in the measurement file: the frame's own fit, the same files
+        from ..calibrate.frame_fit import fit_frame as fit
+        from ..calibrate.frame_outputs import frame_summary_table as summary_table
+        from ..calibrate.frame_outputs import write_frame_outputs as write_outputs
+    else:
+        from ..calibrate import fit, summary_table, write_outputs
     out = _out_dir(args, ms.name, "fit", FILES["fit"])
     with run_lock(out):
         print(f"fitting {', '.join(fp.name for fp in ms.parameters)} to {ms.n_data} measured values of "
@@ -537,7 +542,8 @@ COMMANDS: tuple[Command, ...] = (
     Command("report", "sensitivity report of a solved design (DIR) or any design (CONFIG)", _setup_report,
             cmd_report),
     Command("batch", "a scripted study of many runs", _setup_batch, cmd_batch),
-    Command("fit", "calibrate model parameters to measurements", _setup_fit, cmd_fit),
+    Command("fit", "calibrate model parameters (or, with model.kind: frame, the frame) to measurements", _setup_fit,
+            cmd_fit),
     Command("reproduce", "the paper's Figures 5-7 and its claims, checked", _setup_reproduce, cmd_reproduce),
     Command("validate", "check a config without running it", _config_arg, cmd_validate),
     Command("explore", "a live view of a design in the browser (needs the app extra)", _setup_explore,

@@ -48,3 +48,4 @@ def solve_frame_command(cfg, args, out_dir, failed) -> int:
     if record["status"] == "failed":
         return failed(f"solve failed: IPOPT {record['ipopt_status']}, or a constraint does not hold as written")
     return EXIT_OK
+

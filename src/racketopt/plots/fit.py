@@ -64,7 +64,8 @@ class ResponsePanel:
 
 
 def fit_figure(title: str, signals: Sequence[SignalPanel], scalars: Sequence[dict],
-               frequency_marks: Sequence[tuple[float, float]], response: ResponsePanel | None = None) -> Figure:
+               frequency_marks: Sequence[tuple[float, float]], response: ResponsePanel | None = None,
+               model_label: str = "NLP model") -> Figure:
     """Measured vs fitted signal and spectrum per signal (or the model response), and the scalar residuals.
 
     Parameters
@@ -77,9 +78,13 @@ def fit_figure(title: str, signals: Sequence[SignalPanel], scalars: Sequence[dic
     frequency_marks : sequence of (float, float)
         Measured natural frequencies and their sigma [Hz], shaded on the spectra.
     response : ResponsePanel, optional
-        Drawn in place of the signals when there are none.
+        Drawn in place of the signals when there are none; without either, the scalar
+        residuals alone.
+    model_label : str
+        What the fitted model's bars are called in the legend.
     """
-    heights = [4.6] * max(len(signals), 1) + ([1.2 + 0.45 * len(scalars)] if scalars else [])
+    panels = len(signals) if signals else int(response is not None)  # the frame's fit has scalars only
+    heights = [4.6] * panels + ([1.2 + 0.45 * len(scalars)] if scalars else [])
     rows = len(heights)
     fig = new_figure((13.5, sum(heights) + 0.8))
     gs = fig.add_gridspec(rows, 2, width_ratios=[1.35, 1], height_ratios=heights)
@@ -89,7 +94,7 @@ def fit_figure(title: str, signals: Sequence[SignalPanel], scalars: Sequence[dic
     if not signals and response is not None:
         _response_axes(fig.add_subplot(gs[0, 0]), fig.add_subplot(gs[0, 1]), response, frequency_marks)
     if scalars:
-        _scalar_axes(fig.add_subplot(gs[rows - 1, :]), scalars)
+        _scalar_axes(fig.add_subplot(gs[rows - 1, :]), scalars, model_label)
     fig.suptitle(title, fontsize=11)
     fig.tight_layout()
     return fig
@@ -165,7 +170,7 @@ def _response_axes(ax, ax2, r: ResponsePanel, marks):
     ax2.legend(fontsize=8, loc="upper right")
 
 
-def _scalar_axes(ax, scalars: Sequence[dict]):
+def _scalar_axes(ax, scalars: Sequence[dict], model_label: str = "NLP model"):
     """Normalised residual of every scalar measurement: NLP model and independent re-computation."""
     labels = [row["label"] for row in scalars]
     z = [row["normalised_residual"] for row in scalars]
@@ -175,7 +180,7 @@ def _scalar_axes(ax, scalars: Sequence[dict]):
     ax.axvspan(-1, 1, color="C2", alpha=0.12, label="±1σ")
     ax.axvspan(-3, -1, color="C1", alpha=0.06, label="1–3σ")
     ax.axvspan(1, 3, color="C1", alpha=0.06)
-    ax.barh(y - 0.18, z, height=0.36, color="C0", label="NLP model")
+    ax.barh(y - 0.18, z, height=0.36, color="C0", label=model_label)
     ax.barh(y + 0.18, zv, height=0.36, color="C4", label="verified (independent re-computation)")
     for yi, row in zip(y, scalars):
         unit = row["unit"]
