@@ -18,7 +18,7 @@ from ..config import ConfigError, loads as loads_config
 from ..io import provenance, write_json, write_text
 from ..units import fmt
 from .frame_results import FrameFitResult
-from .outputs import _percent
+from .outputs import _percent, summary_table
 
 #: The fitted parameters that change the frame's EI (fitted.yaml then gives its first free frequency).
 STIFFNESS = ("stiffness_scale", "stiffness_handle", "stiffness_throat", "stiffness_head")
@@ -142,30 +142,16 @@ def frame_report_markdown(result: FrameFitResult, files: list[str]) -> str:
 
 
 def frame_summary_table(result: FrameFitResult) -> str:
-    """Text summary printed by ``racketopt fit`` for a frame (a measurement not reproduced is marked)."""
+    """Text summary printed by ``racketopt fit`` for a frame: the lumped fit's table (the rows have the same
+    keys; a measurement not reproduced is marked, the warnings name what the data do not determine) and the
+    fitted frame's numbers."""
+    text = summary_table(result)
     if not result.evaluated:
-        return "\n".join([f"fit {result.ms.name}: {result.status} ({result.message})"]
-                         + [f"warning: {w}" for w in result.warnings[1:]])
-    lines = [f"fit {result.ms.name} (frame): {result.status} ({result.message})",
-             f"chi^2 = {fmt(result.chi2, 5)}, {result.n_data} measurements, dof {result.dof}, reduced chi^2 "
-             f"{fmt(result.reduced_chi2, 4)}", "",
-             f"{'parameter':<20}{'estimate':>14}{'std error':>12}{'relative':>10}  identifiable  unit"]
-    for row in result.parameter_rows():
-        lines.append(f"{row['name']:<20}{row['estimate']:>14.6g}{fmt(row['standard_error'], 3):>12}"
-                     f"{_percent(row['relative_standard_error']):>10}  {'yes' if row['identifiable'] else 'NO':<12}  "
-                     f"{row['unit']}")
-    lines += ["", f"{'measurement':<52}{'measured':>10}{'model':>10}{'sigma':>8}{'resid/σ':>9}"]
-    for row in result.measurements:
-        lines.append(f"{row['label'][:51]:<52}{row['value']:>10.5g}{row['model']:>10.5g}{row['sigma']:>8.3g}"
-                     f"{row['normalised_residual']:>+9.2f}" + ("  NOT REPRODUCED" if row["reproduced"] is False
-                                                               else ""))
+        return text
     f = result.fitted
-    lines += ["", f"fitted frame: free {', '.join(f'{x:.1f}' for x in f['free_frequencies_hz'][:2])} Hz, in the hand "
-              f"{', '.join(f'{x:.1f}' for x in f['held_frequencies_hz'][:2])} Hz; RA {f['ra']:.1f}; node "
-              f"{f['node_from_tip_cm']:.1f} cm from the tip"]
-    if result.warnings:
-        lines += [""] + [f"warning: {w}" for w in result.warnings]
-    return "\n".join(lines)
+    return text + (f"\nfitted frame: free {', '.join(f'{x:.1f}' for x in f['free_frequencies_hz'][:2])} Hz, in the "
+                   f"hand {', '.join(f'{x:.1f}' for x in f['held_frequencies_hz'][:2])} Hz; RA {f['ra']:.1f}; node "
+                   f"{f['node_from_tip_cm']:.1f} cm from the tip")
 
 
 def _fit_json(result: FrameFitResult, out: Path, fitted: bool) -> dict:

@@ -71,6 +71,11 @@ class FrameFitResult:
     evaluated: bool = True
 
     @property
+    def series(self) -> list:
+        """Signal records: none (the frame fit takes scalar measurements only)."""
+        return []
+
+    @property
     def reduced_chi2(self) -> float:
         return self.chi2 / self.dof if self.dof > 0 else float("nan")
 
