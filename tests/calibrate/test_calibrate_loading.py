@@ -79,6 +79,9 @@ def test_shipped_examples_load():
     for path in sorted(MEASUREMENTS.glob("*.yaml")):
         ms = load_measurements(path)
         assert ms.parameters and ms.n_data > 0
-        assert ms.template is not None  # both examples carry a design for `racketopt solve`
+        if ms.kind == "lumped":
+            assert ms.template is not None  # the lumped examples carry a design for `racketopt solve`
+        else:
+            assert ms.cfg.kind == "frame"  # the frame's example: its racket is the template's
     ms = load_measurements(MEASUREMENTS / "synthetic_timeseries.yaml")
     assert ms.series[0].t.size == 401 and ms.series[0].scale is None and ms.series[0].shift is None

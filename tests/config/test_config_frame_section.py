@@ -78,11 +78,20 @@ def test_kind_frame_takes_the_documented_defaults():
 
 def test_a_frame_section_is_read_key_by_key():
     cfg = loads(framed("hand: free\nelements: 40\nbending_modes: 8\ndamping_ratio: 0.01\n"
-                       "stiffness_factors: {throat: 1.2}\nwindow_ms: 40\nsamples: 4000\nrtol: 1.0e-8\natol: 1.0e-11"),
-                source=SOURCE)
+                       "stiffness_factors: {throat: 1.2}\nwindow_ms: 40\nsamples: 4000\nrtol: 1.0e-8\natol: 1.0e-11\n"
+                       "hand_stiffness: 3.0e+4\nhand_damping: 45"), source=SOURCE)
     assert cfg.frame == FrameSetup(hand="free", elements=40, bending_modes=8, damping_ratio=0.01,
                                    stiffness_factors=(1.0, 1.2, 1.0), window=0.040, samples=4000, rtol=1e-8,
-                                   atol=1e-11)
+                                   atol=1e-11, hand_stiffness=3.0e4, hand_damping=45.0)
+
+
+def test_the_hands_totals_reach_the_grip():
+    from racketopt.analysis.frame_study import frame_of
+
+    default = frame_of(loads(BASE, source=SOURCE)).grip
+    assert (default.stiffness, default.damping) == (2.0e4, 60.0)   # docs/frame.md, section 3
+    grip = frame_of(loads(framed("hand_stiffness: 3.0e+4\nhand_damping: 45"), source=SOURCE)).grip
+    assert (grip.stiffness, grip.damping) == (3.0e4, 45.0)
 
 
 @pytest.mark.parametrize("text", [NO_SHEET, edit("racket: {length_cm: 68.58, head_size_in2: 100}\n", "", NO_SHEET)],
@@ -143,6 +152,11 @@ BAD = [
     ("rtol below 1e-14", "rtol: 1.0e-15  #<-", "model.frame.rtol"),
     ("atol above 1e-3", "atol: 0.01  #<-", "model.frame.atol"),
     ("atol below 1e-16", "atol: 1.0e-17  #<-", "model.frame.atol"),
+    ("hand_stiffness below 100 N/m", "hand_stiffness: 50  #<-", "model.frame.hand_stiffness"),
+    ("hand_stiffness above 1e6 N/m", "hand_stiffness: 2.0e+6  #<-", "model.frame.hand_stiffness"),
+    ("hand_stiffness text", "hand_stiffness: firm  #<-", "model.frame.hand_stiffness"),
+    ("hand_damping negative", "hand_damping: -1  #<-", "model.frame.hand_damping"),
+    ("hand_damping above 1e4 N s/m", "hand_damping: 2.0e+4  #<-", "model.frame.hand_damping"),
 ]
 
 
@@ -173,7 +187,8 @@ def test_the_frame_takes_ball_speeds_of_a_tennis_court(v0):
 # the edges of every range are taken (the ranges are not tighter than written)
 GOOD = ["elements: 8\nbending_modes: 8", "elements: 200\nbending_modes: 30\nsamples: 5000", "damping_ratio: 0",
         "damping_ratio: 0.5", "stiffness_factors: {handle: 0.1, throat: 10, head: 10}", "window_ms: 20\nsamples: 80",
-        "window_ms: 500\nsamples: 2000", "rtol: 1.0e-14\natol: 1.0e-16", "rtol: 1.0e-2\natol: 1.0e-3"]
+        "window_ms: 500\nsamples: 2000", "rtol: 1.0e-14\natol: 1.0e-16", "rtol: 1.0e-2\natol: 1.0e-3",
+        "hand_stiffness: 100\nhand_damping: 0", "hand_stiffness: 1.0e+6\nhand_damping: 1.0e+4"]
 
 
 @pytest.mark.parametrize("body", GOOD)

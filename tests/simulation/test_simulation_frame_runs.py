@@ -99,3 +99,19 @@ def test_numpy_outputs_are_the_casadi_outputs(frame_pure_drive):
 def test_contact_force_never_pulls(frame_pure_drive):
     runs = run_frame(frame_pure_drive, [frame_pure_drive.sheet.length - 0.05], 30.0)
     assert np.min(runs.outputs["contact_force"]) >= 0.0
+
+
+def test_one_impact_is_the_same_alone_as_among_others(frame_pure_drive, monkeypatch):
+    # the points are mapped in chunks of at most CHUNK: fewer points than a chunk are mapped as they are,
+    # more are cut into chunks (the last one padded); each point's run is the same either way, to the
+    # integration's tolerance (rtol 1e-7: CVODES' steps differ by the size of the map, not its answer)
+    x = frame_pure_drive.sheet.length - np.array([0.17, 0.08, 0.25])
+    alone = run_frame(frame_pure_drive, x[:1], 20.0)
+    together = run_frame(frame_pure_drive, x, 20.0)
+    monkeypatch.setattr(frame_runs, "CHUNK", 2)                       # chunks of 2: one full, one padded
+    chunked = run_frame(frame_pure_drive, x, 20.0)
+    for name, out in together.outputs.items():
+        scale = np.max(np.abs(out))
+        assert np.max(np.abs(alone.outputs[name][0] - out[0])) < 1e-6 * scale, name
+        assert np.max(np.abs(chunked.outputs[name] - out)) < 1e-6 * scale, name
+    assert chunked.outputs["contact_force"].shape == together.outputs["contact_force"].shape

@@ -45,6 +45,14 @@ _LUMPED_ONLY = {"time_series": "the frame fit takes no signal records yet (frequ
                 "total_mass": "the frame's mass is its spec sheet's (the template's racket.spec), exactly: not fitted"}
 
 
+def _within(tree: Tree, key: str, value, low: float, high: float, what: str, unit: str) -> float:
+    """A number within [low, high], else one line saying the model's range."""
+    x = float(number(tree, key, value))
+    if not low <= x <= high:
+        raise tree.error(key, f"{what} from {low:g} to {high:g}{'' if unit == '-' else ' ' + unit} (got {x:g})")
+    return x
+
+
 def _template(tree: Tree, base_dir: Path, frame_keys: dict):
     """The template config on the frame model, the file's ``model.frame`` keys over its own."""
     value = tree.data.get("template")
@@ -98,8 +106,8 @@ def _parameters(tree: Tree, fit: dict, cfg, held: bool) -> tuple[FitParameter, .
             raise tree.error(key, "give {lower, upper, start}")
         _check_keys(tree, key, value, ("lower", "upper", "start", "scale"), ("lower", "upper"))
         unit, (low, high) = FRAME_FITTABLE[name]
-        lower = float(number(tree, f"{key}.lower", value["lower"], minimum=low, maximum=high))
-        upper = float(number(tree, f"{key}.upper", value["upper"], minimum=low, maximum=high))
+        lower, upper = (_within(tree, f"{key}.{end}", value[end], low, high, f"the frame model takes {name}",
+                                unit) for end in ("lower", "upper"))
         if not lower < upper:
             raise tree.error(f"{key}.lower", f"lower bound {lower:g} is not below upper bound {upper:g}")
         scale = choice(tree, f"{key}.scale", value.get("scale", "log" if lower > 0 else "linear"), ("log", "linear"))
@@ -151,7 +159,7 @@ def _measurement(tree: Tree, kind: str, key: str, item: dict, index: int, cfg) -
         return FrameMeasurement(kind, label, key, value, sigma, hand, mode=mode)
     if "v0" not in item:
         raise tree.error(key, "needs v0 (the ball's speed against the stationary frame, m/s)")
-    v0 = float(number(tree, f"{key}.v0", item["v0"], minimum=FRAME_V0[0], maximum=FRAME_V0[1]))
+    v0 = _within(tree, f"{key}.v0", item["v0"], *FRAME_V0, "the frame model takes ball speeds", "m/s")
     length = cfg.racket.geometry.length * 100
     from_tip = float(number(tree, f"{key}.from_tip_cm", item.get(
         "from_tip_cm", round(face_centre_from_tip(cfg.racket.head_size_in2) * 100, 3)), non_negative=True))
