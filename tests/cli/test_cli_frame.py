@@ -33,7 +33,8 @@ FACE_BOTTOM_CM = FACE_TOP_CM + 2 * math.sqrt(1.3 * SHEET["head_size_in2"] * 2.54
 CLAMPED_COR_MAX = 0.85
 #: The documented defaults of model.frame (src/racketopt/config/frame_section.py's table).
 DEFAULT_SETUP = {"hand": "held", "elements": 34, "bending_modes": 6, "damping_ratio": 0.005,
-                 "stiffness_factors": [1.0, 1.0, 1.0], "window": 0.030, "samples": 1500, "rtol": 1e-7, "atol": 1e-10}
+                 "stiffness_factors": [1.0, 1.0, 1.0], "window": 0.030, "samples": 1500, "rtol": 1e-7, "atol": 1e-10,
+                 "hand_stiffness": 2.0e4, "hand_damping": 60.0}
 
 
 def strict_json(text: str):

@@ -23,6 +23,11 @@ Modules, in the order of a fit:
 - :mod:`.checks` — whether the model reproduces each measurement, and the fit's status;
 - :mod:`.outputs` — the files and the summary text; :mod:`.template` — the fitted config's data;
 - :mod:`.synthetic` — synthetic records with known answers.
+
+A file with ``model.kind: frame`` is the frame model's own fit, in bench units (docs/frame.md,
+section 7): :mod:`.frame_measurements` (its data), :mod:`.frame_loading` (reading it),
+:mod:`.frame_fit` (the model values and scipy's ``least_squares``), :mod:`.frame_results` (the
+estimates, standard errors, identifiability and the check), :mod:`.frame_outputs` (the same files).
 """
 
 from .fitting import MAX_ROUNDS, STATIONARY, fit, run_start

@@ -115,7 +115,10 @@ class FrameFitResult:
             "frame": {"hand": setup.hand, "elements": setup.elements, "bending_modes": setup.bending_modes,
                       "window_ms": setup.window * 1e3, "samples": setup.samples},
             "parameters": self.parameter_rows(),
-            "correlation": {"names": self.names, "matrix": self.correlation},
+            "correlation": {"names": self.names, "matrix": self.correlation,
+                            **({} if np.all(np.isfinite(self.correlation)) else {
+                                "message": "null entries: not defined where a parameter is not determined by the "
+                                           "data, or without a covariance"})},
             "covariance": {"names": self.names, "matrix": self.covariance,
                            "method": "Gauss-Newton (J^T W J)^-1, J by central differences of relative step 1e-3 at "
                                      "the estimate, sigmas trusted"},
