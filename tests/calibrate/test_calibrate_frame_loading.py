@@ -71,12 +71,12 @@ BAD = [
          "from_tip_cm: 17}", "from_tip_cm: 17, hand: free}"), "fit.parameters.hand_damping", "hand"),
     ("a lumped key in model", edit("  kind: frame\n", "  kind: frame\n  formulation: paper  #<-\n"),
      "model.formulation", "lumped"),
-    ("a signal record", edit("  contact_time:\n", "  time_series: {file: x.csv, p: 0, sigma: 1}  #<-\n  contact_time:\n"),
+    ("a signal record", edit("  contact_time:\n",
+                             "  time_series: {file: x.csv, p: 0, sigma: 1}  #<-\n  contact_time:\n"),
      "measurements.time_series", "signal"),
     ("the racket mass", edit("  contact_time:\n", "  total_mass: {value: 0.318, sigma: 0.001}  #<-\n  contact_time:\n"),
      "measurements.total_mass", "spec sheet"),
-    ("no template", edit(f"template: {PURE_DRIVE}\n", "").replace("  kind: frame\n", "  kind: frame\n"), "template",
-     "required"),
+    ("no template", edit(f"template: {PURE_DRIVE}\n", ""), "template", "required"),
     ("off the strung face", edit("from_tip_cm: 17}", "from_tip_cm: 40}  #<-"),
      "measurements.contact_time[0].from_tip_cm", "strung face"),
     ("mode beyond the kept modes", edit("mode: 1, hand: free}", "mode: 9, hand: free}  #<-"),
@@ -92,7 +92,8 @@ BAD = [
      "model.frame.elements", "8"),
     ("a sigma of zero", edit("{value: 132, sigma: 3,", "{value: 132, sigma: 0,").replace(
         "hand: free}\n", "hand: free}  #<-\n", 1), "measurements.frequencies[0].sigma", ""),
-    ("a lumped fit key", edit("    damping_ratio: [0.001, 0.05]\n", "    damping_ratio: [0.001, 0.05]\n  dt: 1.0e-5  #<-\n"),
+    ("a lumped fit key", edit("    damping_ratio: [0.001, 0.05]\n",
+                              "    damping_ratio: [0.001, 0.05]\n  dt: 1.0e-5  #<-\n"),
      "fit.dt", "allowed"),
 ]
 
