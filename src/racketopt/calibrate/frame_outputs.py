@@ -186,7 +186,7 @@ def write_frame_outputs(result: FrameFitResult, out) -> list[str]:
     files = ["fitted.yaml", "fit.json", "fit_report.md", "fit.png"]
     write_text(out / "fitted.yaml", text)
     est = ", ".join(f"{row['name']} = {row['estimate']:.4g} ± {fmt(row['standard_error'], 2)}"
-                    for row in result.parameter_rows())
+                    + ("" if row["identifiable"] else " (not identifiable)") for row in result.parameter_rows())
     save_figure(fit_figure(f"Frame fit {result.ms.name}: {est}", [], result.measurements, [],
                            model_label="fitted frame"), out / "fit.png")
     write_text(out / "fit_report.md", frame_report_markdown(result, files))
