@@ -95,7 +95,7 @@ def _impact_point(cfg, args) -> float:
 
 
 #: The commands that take a frame config (``model.kind: frame``); the others refuse one (docs/frame.md, section 7).
-FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve")
+FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve", "report")
 
 
 def lumped_only(cfg, command: str):
@@ -112,14 +112,18 @@ def _load(path, args=None, command: str | None = None):
     from ..config import load
 
     command = command or getattr(args, "command", None) or "this command"
-    cfg = _apply_flags(load(path), args)
-    if cfg.kind == "frame":  # its strung face lies above the hand (a sweep starts at its bottom)
+    return lumped_only(_frame_checks(_apply_flags(load(path), args)), command)
+
+
+def _frame_checks(cfg):
+    """``cfg``; a frame config's strung face must lie above the hand (a sweep starts at its bottom): exit 2."""
+    if cfg.kind == "frame":
         from ..analysis.frame_study import strung_face
         from ..model.frame.hand import GRIP_END
         if strung_face(cfg)[0] < GRIP_END:
             raise BadInput(f"{cfg.source}: racket.head_size_in2: a {cfg.racket.head_size_in2:g} in^2 head reaches "
                            f"below the hand, {GRIP_END * 100:g} cm from the butt: a smaller head, a longer frame")
-    return lumped_only(cfg, command)
+    return cfg
 
 
 def _apply_flags(cfg, args):
@@ -317,13 +321,18 @@ def cmd_report(args) -> int:
     from ..report import load_target, write_report
 
     target = load_target(args.target)
-    lumped_only(target.cfg, "report")
-    out = check_output_folder(args.out, files=FILES["report"]) if getattr(args, "out", None) is not None else \
-        check_output_folder(target.out, "output folder", FILES["report"])
+    cfg = _frame_checks(target.cfg)
+    files = FILES["report"] + (("report_frame_sensitivity.png",) if cfg.kind == "frame" else ())
+    out = check_output_folder(args.out, files=files) if getattr(args, "out", None) is not None else \
+        check_output_folder(target.out, "output folder", files)
     what = "the solved design in" if target.stored is not None else "the baseline of"
     with run_lock(out):
-        print(f"sensitivity report of {what} {args.target}")
-        path = write_report(target.cfg, out, stored=target.stored, log=lambda m: print(f"  {m}"))
+        print(f"sensitivity report of {what} {args.target}" + (" (frame model)" if cfg.kind == "frame" else ""))
+        if cfg.kind == "frame":
+            from ..report.frame_report import write_frame_report
+            path = write_frame_report(cfg, out, log=lambda m: print(f"  {m}"))
+        else:
+            path = write_report(cfg, out, stored=target.stored, log=lambda m: print(f"  {m}"))
     print(f"wrote {path.parent}/report.html, report.md, sensitivity.csv and the figures report_*.png")
     return EXIT_OK
 

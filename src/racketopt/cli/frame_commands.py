@@ -37,14 +37,18 @@ def solve_frame_command(cfg, args, out_dir, failed) -> int:
 
     if cfg.frame_design is None:
         raise BadInput(f"{cfg.source}: design: a solve needs a design section (objective, variables)")
-    if args.report:
-        raise BadInput(f"{cfg.source}: --report: the sensitivity report does not take the frame model yet")
     space = check_design(cfg)                      # bad bounds refused before any work
-    out = out_dir(args, cfg.name, files=("result.json", "curves.csv", "sweet_spot.png"))
+    report = ("report.html", "report.md", "sensitivity.csv", "report_frame_sensitivity.png") if args.report else ()
+    out = out_dir(args, cfg.name, files=("result.json", "curves.csv", "sweet_spot.png") + report)
     with run_lock(out):
-        record = write_frame_solve(cfg, solve_frame(cfg, space), out)
-    print("\n".join(frame_solve_lines(record)))
-    print(f"wrote {out}/result.json, curves.csv, sweet_spot.png")
+        result = solve_frame(cfg, space)
+        record = write_frame_solve(cfg, result, out)
+        print("\n".join(frame_solve_lines(record)))
+        print(f"wrote {out}/result.json, curves.csv, sweet_spot.png")
+        if args.report:
+            from ..report.frame_report import write_frame_report
+            write_frame_report(cfg, out, result, record, log=lambda m: print(f"  {m}"))
+            print(f"wrote {out}/report.html, report.md, sensitivity.csv, report_frame_sensitivity.png")
     if record["status"] == "failed":
         return failed(f"solve failed: IPOPT {record['ipopt_status']}, or a constraint does not hold as written")
     return EXIT_OK

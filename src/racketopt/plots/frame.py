@@ -95,3 +95,28 @@ def frame_design_figure(from_tip_cm, baseline, optimum, zone_cm, title: str):
     ax.set_title(title, fontsize=10)
     fig.tight_layout()
     return fig
+
+
+def frame_sensitivity_figure(knob_labels, shifts: dict, title: str):
+    """How far one unit of each knob moves each sweet spot [cm per unit]: one panel of bars per sweet spot.
+
+    ``knob_labels``: the knobs with their units (``"string tension [per lb]"``); ``shifts``:
+    ``{vibration|shock|power: values per knob}``, None where there is no derivative (no bar).
+    """
+    fig = new_figure((11.0, 0.42 * len(knob_labels) + 1.8))
+    axes = fig.subplots(1, len(shifts), sharey=True, squeeze=False)[0]
+    y = np.arange(len(knob_labels))
+    for ax, (name, values) in zip(axes, shifts.items()):
+        color, what = _SPOT_STYLE[name]
+        v = np.array([np.nan if x is None else x for x in values], dtype=float)
+        ax.barh(y[np.isfinite(v)], v[np.isfinite(v)], color=color)
+        ax.axvline(0, color="0.3", lw=0.8)
+        ax.set_title(f"{what} sweet spot", fontsize=9)
+        ax.set_xlabel("shift [cm per unit; + toward the throat]", fontsize=8)
+        ax.grid(alpha=0.3, axis="x")
+    axes[0].set_yticks(y)
+    axes[0].set_yticklabels(knob_labels, fontsize=8)
+    axes[0].invert_yaxis()
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig

@@ -154,6 +154,9 @@ def _read_result(path: Path) -> dict:
         raise ConfigError(src, None, "", f"not valid JSON: {str(exc).split(';')[0]}") from None
     if not isinstance(data, dict):
         raise ConfigError(src, None, "", "not a solve result (expected a JSON object)")
+    if data.get("model") == "frame":
+        raise ConfigError(src, None, "model", "a frame solve's result: its report is written by `racketopt solve "
+                          "CONFIG --report`, or give `racketopt report` its config")
     for key in ("status", "design", "provenance"):
         if key not in data:
             raise ConfigError(src, None, key, "missing: this is not a result.json written by `racketopt solve`")

@@ -68,8 +68,8 @@ def _options(model: FrameModel) -> dict:
 
 
 @lru_cache(maxsize=16)
-def _runner(model: FrameModel, samples: int, threads: int) -> ca.Function:
-    """``f(phi[n x CHUNK], v0[1 x CHUNK]) -> states`` over the first ``samples`` intervals of the grid."""
+def _runner(model: FrameModel, samples: int, threads: int, chunk: int = CHUNK) -> ca.Function:
+    """``f(phi[n x chunk], v0[1 x chunk]) -> states`` over the first ``samples`` intervals of the grid."""
     dyn = model.dynamics
     ode, _ = dyn.functions()
     y = ca.SX.sym("y", dyn.n_states)
@@ -80,25 +80,27 @@ def _runner(model: FrameModel, samples: int, threads: int) -> ca.Function:
     integ = ca.integrator("frame_impact", "cvodes", {"x": y, "p": phi, "ode": ode(y, phi)}, 0.0, grid, _options(model))
     y0 = ca.vertcat(ca.DM.zeros(dyn.n_states - 1), v0)
     states = ca.horzcat(y0, integ(x0=y0, p=phi)["xf"])
-    return ca.Function("frame_run", [phi, v0], [states]).map(CHUNK, "thread", threads)
+    return ca.Function("frame_run", [phi, v0], [states]).map(chunk, "thread", threads)
 
 
 def _integrate(model: FrameModel, phi: np.ndarray, v0: float, samples: int, threads: int) -> np.ndarray:
-    """States ``(points, states, samples + 1)`` by CVODES, the points in chunks."""
-    runner = _runner(model, samples, max(1, int(threads)))
+    """States ``(points, states, samples + 1)`` by CVODES, the points in chunks of at most :data:`CHUNK`
+    (fewer points run in one chunk of their own size: a padded chunk would integrate every pad)."""
+    size = min(CHUNK, phi.shape[1])
+    runner = _runner(model, samples, max(1, int(threads)), size)
     ns = model.dynamics.n_states
     out = []
-    for start in range(0, phi.shape[1], CHUNK):
-        chunk = phi[:, start:start + CHUNK]
-        pad = CHUNK - chunk.shape[1]
+    for start in range(0, phi.shape[1], size):
+        chunk = phi[:, start:start + size]
+        pad = size - chunk.shape[1]
         full = np.hstack([chunk, np.repeat(chunk[:, -1:], pad, axis=1)]) if pad else chunk
         try:
             with interruptible(), quiet_native_output():          # Ctrl-C, and no CasADi dumps on a failure
-                res = np.array(runner(full, np.full((1, CHUNK), v0)))
+                res = np.array(runner(full, np.full((1, size), v0)))
         except RuntimeError as exc:
             raise IntegrationError("CV_FAILURE", "tighten model.frame.rtol/atol or shorten the window",
                                    f"a frame impact at v0 = {v0:g} m/s ({str(exc).splitlines()[-1][:120]})") from None
-        out.append(res.reshape(ns, CHUNK, samples + 1).transpose(1, 0, 2)[:CHUNK - pad])
+        out.append(res.reshape(ns, size, samples + 1).transpose(1, 0, 2)[:size - pad])
     return np.concatenate(out, axis=0)
 
 
