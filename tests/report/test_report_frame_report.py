@@ -113,15 +113,46 @@ def test_solve_report_on_a_frame_config_reports_the_optimum_beside_the_baseline(
     assert "| optimum | change |" in (out / "report.md").read_text()
 
 
-def test_report_of_a_frame_solve_folder_is_one_line(tmp_path, capsys):
+def _stored_solve(tmp_path, optimum) -> str:
+    """A frame solve's folder with the small design solved to ``optimum`` lb (its result.json as solve writes it)."""
+    import yaml
+    raw = yaml.safe_load(FRAME_YAML.format(design=DESIGN))
     folder = tmp_path / "solve"
     folder.mkdir()
-    (folder / "result.json").write_text(json.dumps({"status": "optimal", "model": "frame", "variables": {},
-                                                    "provenance": {"config": {}}}))
-    assert main(["report", str(folder)]) == 2
+    (folder / "result.json").write_text(json.dumps({
+        "status": "optimal", "model": "frame", "ipopt_status": "Solve_Succeeded",
+        "variables": {"string_tension_lb": {"baseline": 55.0, "optimum": optimum, "unit": "lb"}},
+        "provenance": {"config": raw, "config_name": "small_frame"}}))
+    return str(folder)
+
+
+@pytest.mark.slow
+def test_report_of_a_frame_solve_folder_reports_its_optimum_built_again(tmp_path, capsys, frame_config):
+    from racketopt.analysis.frame_measures import measures
+    from racketopt.analysis.frame_study import frame_of
+    from racketopt.simulation.frame_runs import run_frame
+    folder = _stored_solve(tmp_path, 45.0)
+    assert main(["report", folder]) == 0
+    _, rows = _rows(tmp_path / "solve" / "sensitivity.csv")
+    optimum = {r["quantity"]: float(r["value"]) for r in rows if r["design"] == "optimum" and r["parameter"] == "ra"}
+    # the optimum is the racket strung at 45 lb: its e_A at the centre and its worst (only) zone point's vibration
+    direct = frame_of(frame_config({"model.frame.elements": 16, "model.frame.samples": 300,
+                                    "racket.string_tension_lb": 45.0}))
+    m = measures(run_frame(direct, [direct.sheet.face_centre, direct.sheet.length - 0.17], 25.0))
+    assert optimum["e_apparent_centre"] == pytest.approx(m.e_apparent[0], rel=1e-6)
+    assert optimum["worst_vibration_m_s"] == pytest.approx(m.vibration[1], rel=1e-6)
+    assert optimum["swingweight_kgcm2"] == pytest.approx(320, rel=1e-9)
+
+
+@pytest.mark.parametrize("optimum, key", [(70.0, "variables.string_tension_lb.optimum"),
+                                          ("fast", "variables.string_tension_lb.optimum")])
+def test_a_frame_solve_folder_whose_optimum_is_no_design_of_its_problem_is_one_line(tmp_path, capsys, optimum,
+                                                                                     key):
+    folder = _stored_solve(tmp_path, optimum)
+    assert main(["report", folder]) == 2
     err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1 and "frame solve" in err and "--report" in err
-    assert sorted(p.name for p in folder.iterdir()) == ["result.json"]
+    assert len(err.splitlines()) == 1 and key in err
+    assert sorted(p.name for p in (tmp_path / "solve").iterdir()) == ["result.json"]
 
 
 def test_report_of_a_frame_whose_head_reaches_the_hand_is_refused_before_any_work(tmp_path, capsys):

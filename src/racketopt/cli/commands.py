@@ -330,7 +330,7 @@ def cmd_report(args) -> int:
         print(f"sensitivity report of {what} {args.target}" + (" (frame model)" if cfg.kind == "frame" else ""))
         if cfg.kind == "frame":
             from ..report.frame_report import write_frame_report
-            path = write_frame_report(cfg, out, log=lambda m: print(f"  {m}"))
+            path = write_frame_report(cfg, out, record=target.stored, log=lambda m: print(f"  {m}"))
         else:
             path = write_report(cfg, out, stored=target.stored, log=lambda m: print(f"  {m}"))
     print(f"wrote {path.parent}/report.html, report.md, sensitivity.csv and the figures report_*.png")

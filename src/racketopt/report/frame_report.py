@@ -25,6 +25,7 @@ from pathlib import Path
 
 from ..analysis.frame_outputs import frame_record
 from ..analysis.frame_sensitivity import ANSWERS, FRAME_ROW_COLUMNS, STENCIL_CM, FrameSensitivities, frame_sensitivities
+from ..analysis.frame_study import frame_of
 from ..config.schema import Config
 from ..io import write_bytes, write_csv, write_text
 from ..plots import render_png
@@ -67,15 +68,27 @@ class FrameAnalysis:
 
 
 def analyse_frame(cfg: Config, result=None, record: dict | None = None, log=None) -> FrameAnalysis:
-    """The sensitivities of a frame config's baseline and, with a solve ``result`` (and its ``record``), its optimum."""
-    kind = "config" if cfg.frame_design is None else ("unsolved" if result is None else "solved")
+    """The sensitivities of a frame config's baseline and, after a solve, its optimum.
+
+    ``result`` is the solve (:class:`racketopt.optimize.frame_solve.FrameSolveResult`, its optimum's frame
+    ``result.model``) with its ``record`` (``result.json``), or None with the ``record`` of a stored solve
+    (its optimum's frame built again from the stored variables).
+    """
+    solved = result is not None or record is not None
+    kind = "config" if cfg.frame_design is None else ("solved" if solved else "unsolved")
     analysis = FrameAnalysis(cfg, kind, solve=record)
     log = log or (lambda *a: None)
     log("sensitivities of the baseline (rebuilt frames, central differences)")
     analysis.views.append(frame_sensitivities(cfg, log=None))
-    if result is not None:
+    if solved:
+        if result is not None:
+            optimum = result.model
+        else:
+            from ..optimize.frame_nlp import FrameSpace
+            from .target import stored_frame_optimum
+            optimum = FrameSpace(frame_of(cfg), cfg.frame_design).model_at(stored_frame_optimum(record))
         log("sensitivities of the optimum")
-        analysis.views.append(frame_sensitivities(cfg, result.model, "optimum"))
+        analysis.views.append(frame_sensitivities(cfg, optimum, "optimum"))
     return analysis
 
 
@@ -112,7 +125,8 @@ def build_frame_report(analysis: FrameAnalysis) -> Report:
     status = {"config": "the baseline of the config (no design section)",
               "unsolved": f"the baseline of the config; its design is not solved (racketopt solve {cfg.source} "
                           "--report adds the optimum)",
-              "solved": f"solved, status {(analysis.solve or {}).get('status')}: baseline and optimum"}[analysis.kind]
+              "solved": f"solved, status {(analysis.solve or {}).get('status')}: baseline and optimum "
+                        "(the optimum rebuilt on its own modes)"}[analysis.kind]
     s = base.model.setup
     rep.ul([f"config: {cfg.name} ({cfg.source})",
             f"model: frame (docs/frame.md), racket {s.hand}, {s.elements} elements, {s.bending_modes} bending modes; "
@@ -257,7 +271,8 @@ def write_frame_report(cfg: Config, out_dir, result=None, record: dict | None = 
     result : racketopt.optimize.frame_solve.FrameSolveResult, optional
         A solve of ``cfg``: its optimum is reported beside the baseline.
     record : dict, optional
-        The solve's ``result.json`` content (its status).
+        The solve's ``result.json`` content (its status); alone, a stored solve (``racketopt report DIR``)
+        whose optimum is built again from its variables.
     log : callable, optional
 
     Returns

@@ -22,8 +22,9 @@ from pathlib import Path
 from ..config import PARAM_NAMES, Config, ConfigError, ParameterError, Params, from_dict, load, read_text
 from ..config.limits import MAX_YAML_DEPTH
 
-#: The ``status`` values of a solve's result.json.
+#: The ``status`` values of a solve's result.json (of a frame config's).
 STATUSES = ("optimal", "failed")
+FRAME_STATUSES = ("optimal", "acceptable", "failed")
 
 
 @dataclass
@@ -74,8 +75,8 @@ def load_target(target) -> Target:
     if path.is_dir() or path.suffix == ".json":
         result_path = path / "result.json" if path.is_dir() else path
         stored = _read_result(result_path)
-        cfg = _config_of_result(stored, result_path)
-        return Target(cfg, stored, result_path.parent)
+        of = _frame_config_of_result if stored.get("model") == "frame" else _config_of_result
+        return Target(of(stored, result_path), stored, result_path.parent)
     cfg = load(path)
     check_reportable(cfg)
     return Target(cfg, None, Path("results") / cfg.name / "report")
@@ -154,21 +155,25 @@ def _read_result(path: Path) -> dict:
         raise ConfigError(src, None, "", f"not valid JSON: {str(exc).split(';')[0]}") from None
     if not isinstance(data, dict):
         raise ConfigError(src, None, "", "not a solve result (expected a JSON object)")
-    if data.get("model") == "frame":
-        raise ConfigError(src, None, "model", "a frame solve's result: its report is written by `racketopt solve "
-                          "CONFIG --report`, or give `racketopt report` its config")
-    for key in ("status", "design", "provenance"):
+    frame = data.get("model") == "frame"
+    for key in ("status", "variables" if frame else "design", "provenance"):
         if key not in data:
             raise ConfigError(src, None, key, "missing: this is not a result.json written by `racketopt solve`")
     bad = _bad_value(data)
     if bad:
         raise ConfigError(src, None, *bad)
-    if not isinstance(data["status"], str) or data["status"] not in STATUSES:
-        raise ConfigError(src, None, "status", f"must be {' or '.join(STATUSES)} (got {data['status']!r:.60})")
+    statuses = FRAME_STATUSES if frame else STATUSES
+    if not isinstance(data["status"], str) or data["status"] not in statuses:
+        raise ConfigError(src, None, "status", f"must be {', '.join(statuses[:-1])} or {statuses[-1]} "
+                          f"(got {data['status']!r:.60})")
     if not isinstance(data.get("message"), (str, type(None))):
         raise ConfigError(src, None, "message", f"must be text (got {data['message']!r:.60})")
     if not isinstance(data["provenance"], dict) or not isinstance(data["provenance"].get("config"), dict):
         raise ConfigError(src, None, "provenance.config", "missing: the result does not record its config")
+    if frame:
+        if not isinstance(data["variables"], dict):
+            raise ConfigError(src, None, "variables", "must map each design variable to its baseline and optimum")
+        return data
     if not isinstance(data["design"], dict):
         raise ConfigError(src, None, "design", "must map every model parameter to its value")
     _check_verified(data, src)
@@ -217,4 +222,33 @@ def _config_of_result(stored: dict, path: Path) -> Config:
         raise ConfigError(src, None, "design", "the stored config has no design section: not a solve result")
     check_reportable(cfg)
     _check_design(stored, cfg, path)  # validate now, before anything is computed or written
+    return cfg
+
+
+def stored_frame_optimum(stored: dict) -> dict:
+    """The design variables' optimum of a frame solve's ``result.json`` (bench units), as checked on loading."""
+    return {n: float(v["optimum"]) for n, v in stored["variables"].items()}
+
+
+def _frame_config_of_result(stored: dict, path: Path) -> Config:
+    """The frame config of a frame solve's result.json; its optimum a design of its problem (bounds as written)."""
+    raw = stored["provenance"]["config"]
+    src = f"{path} (provenance.config)"
+    cfg = from_dict(raw, source=src, name=stored["provenance"].get("config_name") or raw.get("name"))
+    if cfg.kind != "frame" or cfg.frame_design is None:
+        raise ConfigError(src, None, "design", "the stored config is no frame config with a design section: not a "
+                          "frame solve's result")
+    variables = stored["variables"]
+    for name, (lo, hi) in cfg.frame_design.variables.items():
+        v = variables.get(name)
+        x = v.get("optimum") if isinstance(v, dict) else None
+        if isinstance(x, bool) or not isinstance(x, (int, float)):
+            raise ConfigError(str(path), None, f"variables.{name}.optimum", f"must be a number (got {x!r:.60})")
+        if not lo - 1e-6 * (hi - lo) <= x <= hi + 1e-6 * (hi - lo):
+            raise ConfigError(str(path), None, f"variables.{name}.optimum", f"{x:g} lies outside its bounds "
+                              f"[{lo:g}, {hi:g}] (design.variables.{name} of provenance.config): not a design of "
+                              "this problem")
+    extra = sorted(set(variables) - set(cfg.frame_design.variables))
+    if extra:
+        raise ConfigError(str(path), None, f"variables.{extra[0]}", "is no design variable of provenance.config")
     return cfg
