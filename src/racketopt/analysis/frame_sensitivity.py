@@ -244,7 +244,7 @@ def _stencils(model: FrameModel, sweep: FrameSweep, face: tuple[float, float], t
         scan = x + 0.1 / 100 * np.arange(-6, 7)           # the sweep's parabola misses a kink by up to 0.2 cm
         at = _kink(scan, measures(run_frame(model, scan, sweep.v0, threads)).shock)
         if at is None:
-            notes.append("the shock sweet spot's kink could not be found within 0.6 cm of the sweep's: no derivative")
+            notes.append("the shock sweet spot's kink could not be found within 0.4 cm of the sweep's: no derivative")
             continue
         stencils[kind] = at + d * np.arange(-8, 9)
     return stencils, notes

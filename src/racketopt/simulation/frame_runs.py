@@ -87,7 +87,8 @@ def _integrate(model: FrameModel, phi: np.ndarray, v0: float, samples: int, thre
     """States ``(points, states, samples + 1)`` by CVODES, the points in chunks of at most :data:`CHUNK`
     (fewer points run in one chunk of their own size: a padded chunk would integrate every pad)."""
     size = min(CHUNK, phi.shape[1])
-    runner = _runner(model, samples, max(1, int(threads)), size)
+    threads = max(1, int(threads))         # the full chunk's runner under the key the benchmarks warm
+    runner = _runner(model, samples, threads) if size == CHUNK else _runner(model, samples, threads, size)
     ns = model.dynamics.n_states
     out = []
     for start in range(0, phi.shape[1], size):
