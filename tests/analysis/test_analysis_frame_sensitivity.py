@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 from racketopt.analysis.frame_measures import measures
-from racketopt.analysis.frame_sensitivity import frame_sensitivities, knobs
+from racketopt.analysis.frame_sensitivity import frame_sensitivities
 from racketopt.model.frame.model import build_frame
 from racketopt.model.frame.template import RA_CALIBRATION
 from racketopt.simulation.frame_runs import run_frame

@@ -3,7 +3,9 @@
 Checked against what does not come from the run: the spec sheet of the file (318 g, balance 32.99 cm,
 swingweight 320 kg cm² about the 10 cm axis) with the lever and parallel-axis relations for a gram at
 12 o'clock (1 cm below the tip of a 27 in frame), the solve's own result.json for the optimum's spec
-sheet, and the files' own rules (every knob and answer a row, no NaN, a self-contained page).
+sheet, and the files' own rules (every knob and answer a row, no NaN, a self-contained page). A coarse
+frame (12 elements, 4 modes, 100 samples over 20 ms) keeps the runs short: each report still rebuilds
+about 35 frames per design (slow).
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ FRAME_YAML = """\
 name: small_frame
 model:
   kind: frame
-  frame: {{elements: 16, samples: 300}}
+  frame: {{elements: 12, bending_modes: 4, window_ms: 20, samples: 100}}
   params: {{v0: 25.0}}
 racket:
   head_size_in2: 100
@@ -107,7 +109,7 @@ def test_solve_report_on_a_frame_config_reports_the_optimum_beside_the_baseline(
     assert optimum["swingweight_kgcm2"] == pytest.approx(sheet["swingweight_kgcm2"], rel=1e-9)
     assert optimum["frequency_free_hz"] == pytest.approx(sheet["frequency_free_hz"], rel=1e-9)
     assert optimum["vibration_spot_from_tip_cm"] == pytest.approx(sheet["sweet_spots_from_tip_cm"]["vibration"],
-                                                                  abs=1e-9)
+                                                                  rel=1e-9)     # sensitivity.csv: 10 digits
     assert "worst_vibration_m_s" in optimum
     _no_nan(out)
     assert "| optimum | change |" in (out / "report.md").read_text()
@@ -136,7 +138,8 @@ def test_report_of_a_frame_solve_folder_reports_its_optimum_built_again(tmp_path
     _, rows = _rows(tmp_path / "solve" / "sensitivity.csv")
     optimum = {r["quantity"]: float(r["value"]) for r in rows if r["design"] == "optimum" and r["parameter"] == "ra"}
     # the optimum is the racket strung at 45 lb: its e_A at the centre and its worst (only) zone point's vibration
-    direct = frame_of(frame_config({"model.frame.elements": 16, "model.frame.samples": 300,
+    direct = frame_of(frame_config({"model.frame.elements": 12, "model.frame.bending_modes": 4,
+                                    "model.frame.window_ms": 20, "model.frame.samples": 100,
                                     "racket.string_tension_lb": 45.0}))
     m = measures(run_frame(direct, [direct.sheet.face_centre, direct.sheet.length - 0.17], 25.0))
     assert optimum["e_apparent_centre"] == pytest.approx(m.e_apparent[0], rel=1e-6)

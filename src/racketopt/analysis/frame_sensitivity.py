@@ -224,8 +224,9 @@ def answers(model: FrameModel, plan: Plan, threads: int = 2) -> dict:
     if plan.zone is not None:
         out["worst_vibration_m_s"] = float(np.max(m.vibration[i:]))
     p = model.mass_properties()
-    out.update({"frequency_free_hz": float(model.modes.frequencies_hz[0]), "node_from_tip_cm": model.node_from_tip() * 100,
-                "mass_g": p["mass"] * 1e3, "balance_cm": p["balance"] * 100, "swingweight_kgcm2": p["swingweight"] * 1e4})
+    out.update({"frequency_free_hz": float(model.modes.frequencies_hz[0]),
+                "node_from_tip_cm": model.node_from_tip() * 100, "mass_g": p["mass"] * 1e3,
+                "balance_cm": p["balance"] * 100, "swingweight_kgcm2": p["swingweight"] * 1e4})
     return out
 
 

@@ -139,9 +139,10 @@ def build_frame_report(analysis: FrameAnalysis) -> Report:
           "(the frame's mass redistributed), or lead added at a named place. Each derivative is per one unit of its "
           "knob, from frames built again with the knob changed: central differences (lead, which can only be "
           "added: one-sided, second order) with the steps h/2 of "
-          + ", ".join(f"{k.step / 2:g} {k.unit}" for k in base.knobs[:3]) + f" and {base.knobs[-1].step / 2:g} g "
-          "of lead, their truncation error estimated from the step h (|D(h) - D(h/2)| / 3). They are local: a "
-          "change of many units is better judged by running the racket changed.")
+          + ", ".join(f"{k.step / 2:g} {_unit(k.unit)}" for k in base.knobs[:3])
+          + f" and {base.knobs[-1].step / 2:g} g of lead, their truncation error estimated from the step h "
+          "(|D(h) - D(h/2)| / 3). They are local: a change of many units is better judged by running the racket "
+          "changed.")
     for view in analysis.views:
         for n in view.notes:
             rep.note(f"{view.label}: {n}")
@@ -171,7 +172,8 @@ def _summary(rep: Report, analysis: FrameAnalysis):
     for answer in views[0].answer_names:
         what, unit = ANSWERS[answer]
         d = DECIMALS[answer]
-        cells = [f"{what}" + (f" [{_unit(unit)}]" if _unit(unit) else "")] + [_num(v.values.get(answer), d) for v in views]
+        label = what + (f" [{_unit(unit)}]" if _unit(unit) else "")
+        cells = [label] + [_num(v.values.get(answer), d) for v in views]
         if len(views) == 2:
             a, b = views[0].values.get(answer), views[1].values.get(answer)
             cells.append("-" if a is None or b is None else f"{b - a:+.{d}f}")
@@ -209,13 +211,14 @@ def _strongest(view: FrameSensitivities) -> list[str]:
         _, k = max(found, key=lambda t: t[0])
         d = view.get(answer, k.name).value
         what, unit = ANSWERS[answer]
+        what = what.split(" (")[0]
         if answer.endswith("_spot_from_tip_cm"):
             where = "toward the throat" if d > 0 else "toward the tip"
-            out.append(f"The {what} ({view.values[answer]:.1f} cm from the tip) moves most with {k.label}: "
+            out.append(f"The {what}, {view.values[answer]:.1f} cm from the tip, moves most with {k.label}: "
                        f"{abs(d):.3g} cm {where} {_per(k)}.")
         else:
             u = f" {_unit(unit)}" if _unit(unit) else ""
-            out.append(f"The {what} ({_num(view.values[answer], DECIMALS[answer])}{u}) changes most "
+            out.append(f"The {what}, {_num(view.values[answer], DECIMALS[answer])}{u}, changes most "
                        f"with {k.label}: {d:+.3g}{u} {_per(k)}.")
     return out
 
