@@ -63,6 +63,21 @@ STUDY_OUTPUTS: dict[str, str] = {
     "max_rebound_speed": "m/s", "sweet_spots_message": "",
 }
 
+#: Outputs of a batch study on a frame base (``model.kind: frame``), in the bench's units: positions in cm
+#: from the tip, the contact time in ms (``optimum_<variable>`` and ``constraint_<name>`` take the frame
+#: design's units, :mod:`racketopt.config.frame_design`).
+FRAME_STUDY_OUTPUTS: dict[str, str] = {
+    "impact_from_tip_cm": "cm", "contact_time_ms": "ms", "e_apparent": "", "rebound_speed_m_s": "m/s",
+    "peak_force_N": "N", "handle_vibration_rms_m_s": "m/s", "shock_m_s2": "m/s^2", "released": "",
+    "impact_message": "",
+    "vibration_sweet_spot_from_tip_cm": "cm", "shock_sweet_spot_from_tip_cm": "cm",
+    "power_sweet_spot_from_tip_cm": "cm", "min_handle_vibration_rms_m_s": "m/s", "min_shock_m_s2": "m/s^2",
+    "max_e_apparent": "", "node_from_tip_cm": "cm", "percussion_centre_from_tip_cm": "cm", "e_apparent_centre": "",
+    "sweep_points": "", "sweet_spots_message": "",
+    "solve_status": "", "ipopt_status": "", "objective_baseline": "m/s", "objective_optimum": "m/s",
+    "objective_nlp": "m/s", "violated": "", "iterations": "", "solver_wall_time_s": "s", "wall_time_s": "s",
+}
+
 #: Measured quantities of a calibration.
 MEASUREMENTS: dict[str, str] = {"frequency": "Hz", "contact_time": "s", "rebound_speed": "m/s",
                                 "e_apparent": "", "total_mass": "kg", "time_series": "",
@@ -87,6 +102,19 @@ LABELS: dict[str, str] = {
     "shock_sweet_spot_from_tip_cm": "shock sweet spot from the tip", "power_sweet_spot": "power sweet spot",
     "power_sweet_spot_from_tip_cm": "power sweet spot from the tip", "min_hand_force_peak": "least peak hand force",
     "max_rebound_speed": "largest rebound speed",
+    # a frame base's outputs and factors (docs/frame.md)
+    "impact_from_tip_cm": "impact point, from the tip", "contact_time_ms": "contact time",
+    "rebound_speed_m_s": "rebound speed", "peak_force_N": "peak contact force",
+    "handle_vibration_rms_m_s": "handle vibration (RMS)", "shock_m_s2": "initial shock at the hand",
+    "vibration_sweet_spot_from_tip_cm": "vibration sweet spot, from the tip",
+    "node_from_tip_cm": "node of mode 1, from the tip", "e_apparent_centre": "e_A at the centre of the strings",
+    "percussion_centre_from_tip_cm": "centre of percussion for the hand, from the tip",
+    "min_handle_vibration_rms_m_s": "least handle vibration (RMS)", "min_shock_m_s2": "least initial shock",
+    "max_e_apparent": "largest e_A", "objective_nlp": "worst vibration of the optimum, NLP",
+    "racket.string_tension_lb": "string tension", "racket.spec.ra": "RA", "racket.spec.frequency_hz": "frame frequency",
+    "racket.spec.swingweight_kgcm2": "swingweight", "racket.spec.mass_g": "mass", "racket.spec.balance_cm": "balance",
+    "racket.head_size_in2": "head size", "simulation.from_tip_cm": "impact point, from the tip",
+    "model.params.v0": "ball speed v0", "model.frame.damping_ratio": "frame damping ratio",
 }
 
 

@@ -67,13 +67,13 @@ def tidy(x: float) -> float:
     return float(f"{x:.12g}")
 
 
-def _factors(tree: Tree, where: str, names) -> dict[str, str]:
-    """Factor name -> dotted key of the factors named at ``where`` (each key at most once)."""
+def _factors(tree: Tree, where: str, names, kind: str = "lumped") -> dict[str, str]:
+    """Factor name -> dotted key of the factors named at ``where`` (each key at most once) on a ``kind`` base."""
     factors: dict[str, str] = {}
     for name in names:
-        key = resolve_factor(name)
+        key = resolve_factor(name, kind)
         if key is None:
-            raise factor_error(tree, f"{where}.{name}", name)
+            raise factor_error(tree, f"{where}.{name}", name, kind)
         factors[name] = key
     seen: dict[str, str] = {}
     for name, key in factors.items():
@@ -110,11 +110,11 @@ def _grid_values(tree: Tree, path: str, spec) -> list:
     return [tidy(v) for v in np.linspace(lo, hi, n)]
 
 
-def grid_cases(tree: Tree, path: str, spec) -> tuple[dict, list[RawCase], tuple[int, ...]]:
-    """Full factorial, the last factor varying fastest; also the values per factor."""
+def grid_cases(tree: Tree, path: str, spec, kind: str = "lumped") -> tuple[dict, list[RawCase], tuple[int, ...]]:
+    """Full factorial, the last factor varying fastest; also the values per factor (``kind``: the base's model)."""
     if not isinstance(spec, dict) or not spec:
         raise tree.error(path, "give {factor: [values], ...}")
-    factors = _factors(tree, path, spec)
+    factors = _factors(tree, path, spec, kind)
     values = {n: _grid_values(tree, f"{path}.{n}", spec[n]) for n in factors}
     sizes = [len(v) for v in values.values()]
     check_case_count(tree, path, math.prod(sizes), " x ".join(f"{s:,}" for s in sizes))
@@ -128,8 +128,8 @@ def grid_cases(tree: Tree, path: str, spec) -> tuple[dict, list[RawCase], tuple[
     return factors, cases, tuple(len(v) for v in values.values())
 
 
-def list_cases(tree: Tree, path: str, spec) -> tuple[dict, list[RawCase]]:
-    """The cases as listed; the factors are every name any case gives."""
+def list_cases(tree: Tree, path: str, spec, kind: str = "lumped") -> tuple[dict, list[RawCase]]:
+    """The cases as listed; the factors are every name any case gives (``kind``: the base's model)."""
     if not isinstance(spec, list) or not spec:
         raise tree.error(path, "give a list of cases [{factor: value, ...}, ...]")
     check_case_count(tree, path, len(spec))
@@ -138,10 +138,10 @@ def list_cases(tree: Tree, path: str, spec) -> tuple[dict, list[RawCase]]:
         if not isinstance(item, dict) or not item:
             raise tree.error(f"{path}[{i}]", "give a case as {factor: value, ...}")
         for n in item:
-            if resolve_factor(n) is None:
-                raise factor_error(tree, f"{path}[{i}].{n}", n)
+            if resolve_factor(n, kind) is None:
+                raise factor_error(tree, f"{path}[{i}].{n}", n, kind)
             names.setdefault(n, i)
-    factors = _factors(tree, f"{path}[0]", names)
+    factors = _factors(tree, f"{path}[0]", names, kind)
     cases = [({n: as_numbers(v) for n, v in item.items()}, {n: f"{path}[{i}].{n}" for n in item})
              for i, item in enumerate(spec)]
     return factors, cases
@@ -164,7 +164,7 @@ def lhs_cases(tree: Tree, path: str, spec, base: Config, fixed: dict | None = No
     ranges = spec["factors"]
     if not isinstance(ranges, dict) or not ranges:
         raise tree.error(f"{path}.factors", "give {factor: [lower, upper], ...}")
-    factors = _factors(tree, f"{path}.factors", ranges)
+    factors = _factors(tree, f"{path}.factors", ranges, base.kind)
     bounds = {}
     for name, b in ranges.items():
         key = f"{path}.factors.{name}"
@@ -196,7 +196,7 @@ def centred_cases(tree: Tree, path: str, spec, base: Config) -> tuple[dict, list
     steps_given = spec.get("factors")
     if not isinstance(steps_given, dict) or not steps_given:
         raise tree.error(f"{path}.factors", "give {factor: relative step, ...}")
-    factors = _factors(tree, f"{path}.factors", steps_given)
+    factors = _factors(tree, f"{path}.factors", steps_given, base.kind)
     check_case_count(tree, f"{path}.factors", 1 + 2 * len(factors), f"1 + 2 x {len(factors):,}")
     centre, steps = {}, {}
     for name, key in factors.items():
@@ -245,10 +245,10 @@ def parse_design(tree: Tree, base: Config, fixed: dict | None = None
     written = next(iter(d))
     path, spec = f"design.{written}", d[written]
     if written == "grid":
-        factors, cases, shape = grid_cases(tree, path, spec)
+        factors, cases, shape = grid_cases(tree, path, spec, base.kind)
         return "grid", factors, cases, shape
     if written == "list":
-        return ("list", *list_cases(tree, path, spec), None)
+        return ("list", *list_cases(tree, path, spec, base.kind), None)
     if written == "lhs":
         return ("lhs", *lhs_cases(tree, path, spec, base, fixed), None)
     return ("centred", *centred_cases(tree, path, spec, base), None)

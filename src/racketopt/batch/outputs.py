@@ -13,16 +13,18 @@ from pathlib import Path
 import numpy as np
 
 from ..config.caveats import quantity_caveat
+from ..config.frame_design import FRAME_VARIABLES
 from ..io import provenance, write_json
-from ..units import PARAMETERS, STUDY_OUTPUTS
+from ..units import FRAME_STUDY_OUTPUTS, PARAMETERS, STUDY_OUTPUTS
 from .factors import base_value, factor_unit
-from .results import StudyResult, Table
+from .frame_rules import FRAME_PLOT
+from .results import SOLVED, StudyResult, Table
 from .study import Study
 
 RESULTS_JSONL, RESULTS_CSV, SUMMARY_PNG, STUDY_JSON, WORKER_LOG = (
     "results.jsonl", "results.csv", "summary.png", "study.json", "workers.log")
 
-#: What the summary plot shows by default.
+#: What the summary plot shows by default (on the lumped model; a frame base: :data:`.frame_rules.FRAME_PLOT`).
 DEFAULT_PLOT = {
     "simulate": ("peak_to_peak", "spectrum_highest_peak_hz", "hand_force_peak", "contact_time", "e_apparent"),
     "sweep": ("sweet_spot", "min_peak_to_peak", "width"),
@@ -33,21 +35,41 @@ _CONSTRAINT_UNITS = {"constraint_total_mass": "kg", "constraint_rebound_speed": 
                      "constraint_sweet_spot_location": "m"}
 
 
+def _lumped_record(cfg) -> dict:
+    return provenance(model={"kind": "lumped"})
+
+
+def _frame_record(cfg) -> dict:
+    """The frame base's provenance: its model, setup, ball, bed, hand and tolerances (as the frame commands')."""
+    from ..analysis.frame_outputs import frame_record
+    from ..analysis.frame_study import frame_of
+
+    return frame_record(cfg, frame_of(cfg))
+
+
+def _frame_unit(name: str, study: Study) -> str:
+    if name.startswith("optimum_"):
+        return FRAME_VARIABLES.get(name[8:], ("", ""))[1].replace("-", "")
+    if name.startswith("constraint_"):
+        return {"swingweight_kgcm2": "kg cm^2", "balance_cm": "cm"}.get(name[11:], "")  # balance from the butt
+    return FRAME_STUDY_OUTPUTS.get(name, "")
+
+
 def write_study_json(study: Study, out: Path, result: StudyResult | None, status: str | None = None):
-    """Write ``study.json``: the study, its units and provenance (and, with ``result``, its counts and ``status``:
-    ``running`` without one, ``complete`` or ``interrupted`` by Ctrl-C)."""
+    """Write ``study.json``: the study, its model, units and provenance (and, with ``result``, its counts and
+    ``status``: ``running`` without one, ``complete`` or ``interrupted`` by Ctrl-C)."""
     status = status or ("running" if result is None else "complete")
     data = {"name": study.name, "status": status, "description": study.description, "source": study.source, "run": study.run,
-            "design": study.design, "factors": {n: study.keys[n] for n in study.factors},
+            "model": study.kind, "design": study.design, "factors": {n: study.keys[n] for n in study.factors},
             "fixed_changes": study.fixed, "threads": study.threads, "fingerprint": study.fingerprint,
             "cases": len(study.cases), "base_config": study.base.raw,
-            "units": {**{n: factor_unit(study.keys[n]) for n in study.factors}, **STUDY_OUTPUTS},
+            "units": {**{n: factor_unit(study.keys[n]) for n in study.factors}, **MODELS[study.kind]["units"]},
             "files": {"results": RESULTS_JSONL, "table": RESULTS_CSV, "plot": SUMMARY_PNG}}
     if result is not None:
         data.update({"finished": len(result.cases), "failed": len(result.failed),
                      "not_optimal": len(result.not_optimal) if study.run == "solve" else None,
                      "ran_this_time": result.ran, "wall_time_s": result.wall_time_s})
-    data["provenance"] = provenance()
+    data["provenance"] = MODELS[study.kind]["record"](study.base)
     write_json(out / STUDY_JSON, data)
 
 
@@ -57,7 +79,12 @@ def _least_change(study: Study) -> bool:
 
 
 def output_unit(name: str, study: Study) -> str:
-    """SI unit of an output column of ``study`` ("" when dimensionless or unknown)."""
+    """Unit of an output column of ``study`` ("" when dimensionless or unknown): SI on the lumped model, the
+    bench's on a frame base."""
+    return MODELS[study.kind]["unit"](name, study)
+
+
+def _lumped_unit(name: str, study: Study) -> str:
     if name in STUDY_OUTPUTS:
         return STUDY_OUTPUTS[name]
     if name.startswith("spectrum_peak_"):
@@ -92,7 +119,7 @@ def plot_outputs(study: Study, table: Table) -> list[str]:
                         names.append(c)
         return names
 
-    names = expand(DEFAULT_PLOT[study.run]) or expand(study.outputs or ())
+    names = expand(MODELS[study.kind]["plot"][study.run]) or expand(study.outputs or ())
     return names[:6]
 
 
@@ -154,10 +181,11 @@ def summary_data(result: StudyResult) -> StudySummary:
     names = plot_outputs(study, table)
     ok = np.array([r[table.columns.index("status")] == "ok" for r in table.rows], dtype=bool)
     if "solve_status" in table.columns:
-        optimal = np.array([v == "optimal" for v in table.column("solve_status")], dtype=bool)
+        optimal = np.array([v in SOLVED for v in table.column("solve_status")], dtype=bool)
     else:
         optimal = np.ones(len(table.rows), dtype=bool)
-    title = (f"{study.name}: {study.run} of {study.base.name} over {len(study.cases)} cases "
+    title = (f"{study.name}: {study.run} of {study.base.name}{' (frame model)' if study.kind == 'frame' else ''} "
+             f"over {len(study.cases)} cases "
              f"({study.design} of {' x '.join(study.factors)})")
     n_failed = int((~ok).sum()) + (len(study.cases) - len(result.cases))
     if n_failed:
@@ -182,6 +210,11 @@ def summary_figure(result: StudyResult):
     from ..plots.batch import study_summary_figure
 
     return study_summary_figure(summary_data(result))
+
+
+#: Per model kind of the base: the outputs' units, the summary's default outputs per run, provenance.
+MODELS = {"lumped": {"units": STUDY_OUTPUTS, "unit": _lumped_unit, "plot": DEFAULT_PLOT, "record": _lumped_record},
+          "frame": {"units": FRAME_STUDY_OUTPUTS, "unit": _frame_unit, "plot": FRAME_PLOT, "record": _frame_record}}
 
 
 def write_outputs(result: StudyResult, out: Path, plot: bool = True, status: str = "complete"):

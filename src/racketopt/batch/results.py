@@ -13,6 +13,11 @@ from ..io import write_csv
 from .study import Case, Study
 
 
+#: Solve statuses that count as solved: ``acceptable`` is the frame solve's IPOPT "solved to acceptable level"
+#: with every constraint holding as written (``racketopt solve`` exits 0 on it).
+SOLVED = ("optimal", "acceptable")
+
+
 @dataclass(frozen=True)
 class CaseResult:
     """The result of one case (typed view of a results.jsonl line).
@@ -105,8 +110,8 @@ class StudyResult:
 
     @property
     def not_optimal(self) -> list[CaseResult]:
-        """Solve cases that ran but whose solve did not end optimal."""
-        return [c for c in self.cases if c.ok and c.outputs.get("solve_status", "optimal") != "optimal"]
+        """Solve cases that ran but whose solve did not end solved (:data:`SOLVED`)."""
+        return [c for c in self.cases if c.ok and c.outputs.get("solve_status", "optimal") not in SOLVED]
 
     def table(self) -> Table:
         """Columns: case (1-based), case_id, the factors, status, the outputs, error, wall_time_s."""

@@ -5,7 +5,8 @@ each case runs (``simulate``, ``sweep`` or ``solve``) and a design of cases (see
 :mod:`racketopt.batch.designs`). The whole study is validated before anything runs: every
 case's config is built with :meth:`racketopt.config.Config.with_changes` and checked, and a
 bad value is reported as one :class:`racketopt.config.ConfigError` line with the study file,
-the line and the key.
+the line and the key. A frame base (``model.kind: frame``) takes its own factors and records its
+own outputs (:mod:`.frame_rules`); the tables below are looked up by the base's model kind.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from ..config.limits import MAX_THREADS
 from ..config.yamltree import Tree, as_numbers, choice, load_tree, number, safe_name
 from .designs import parse_design
 from .factors import factor_error, resolve_factor
+from .frame_rules import FRAME_FAMILIES, FRAME_OUTPUTS, frame_case_problem
 
 RUNS = ("simulate", "sweep", "solve")
 STUDY_KEYS = ("name", "description", "base", "run", "design", "changes", "outputs", "threads")
@@ -47,6 +49,21 @@ OUTPUTS = {
 #: the strings within the run; ``contact_message``: why a contact number is missing, or None).
 CONTACT_OUTPUTS = ("contact_time", "rebound_speed", "e_apparent", "contacts", "peak_contact_force", "released",
                    "contact_message")
+
+
+def _lumped_case_problem(cfg: Config, run: str) -> tuple[str, str] | None:
+    return ("run", "has no design section to solve") if run == "solve" and cfg.design is None else None
+
+
+#: Per model kind of the base: its outputs per run, their families (name prefixes), the outputs that need
+#: unilateral contact, the config's design problem, and what is wrong with one case's config for a run.
+MODELS = {
+    "lumped": {"outputs": OUTPUTS, "families": {"simulate": ("spectrum_peak_",), "solve": ("optimum_", "constraint_")},
+               "contact_outputs": CONTACT_OUTPUTS, "design": lambda cfg: cfg.design,
+               "case_problem": _lumped_case_problem},
+    "frame": {"outputs": FRAME_OUTPUTS, "families": FRAME_FAMILIES, "contact_outputs": (),
+              "design": lambda cfg: cfg.frame_design, "case_problem": frame_case_problem},
+}
 
 
 @dataclass(frozen=True)
@@ -128,9 +145,15 @@ class Study:
                 "run": self.run, "changes": case.changes, "outputs": list(self.outputs) if self.outputs else None,
                 "case": {"index": case.index, "id": case.id, "inputs": case.inputs}, "study": self.fingerprint}
 
+    @property
+    def kind(self) -> str:
+        """The base config's model: ``lumped`` or ``frame``."""
+        return self.base.kind
+
     def describe(self) -> str:
-        """One line: run, case count, design and factors."""
-        return (f"study {self.name}: {self.run} x {len(self.cases)} cases "
+        """One line: run, case count, design and factors (and the model, on a frame base)."""
+        model = " on the frame model" if self.kind == "frame" else ""
+        return (f"study {self.name}: {self.run} x {len(self.cases)} cases{model} "
                 f"({self.design} over {', '.join(self.factors)})")
 
 
@@ -147,17 +170,18 @@ def case_id(changes: dict) -> str:
     return "c" + digest(canonical)[:12]
 
 
-def _parse_outputs(tree: Tree, run: str) -> tuple[str, ...] | None:
+def _parse_outputs(tree: Tree, run: str, kind: str = "lumped") -> tuple[str, ...] | None:
     raw = tree.data.get("outputs")
     if raw is None:
         return None
     if not isinstance(raw, list) or not raw or not all(isinstance(x, str) for x in raw):
         raise tree.error("outputs", f"give a list of output names of {run}")
-    families = {"simulate": ("spectrum_peak_",), "solve": ("optimum_", "constraint_")}.get(run, ())
+    names, families = MODELS[kind]["outputs"][run], MODELS[kind]["families"].get(run, ())
+    on = " on a frame base" if kind == "frame" else ""
     for i, name in enumerate(raw):
-        if name not in OUTPUTS[run] and not any(name.startswith(f) for f in families):
-            raise tree.error(f"outputs[{i}]", f"{name!r} is not an output of {run} "
-                             f"(outputs: {', '.join(OUTPUTS[run])})")
+        if name not in names and not any(name.startswith(f) for f in families):
+            raise tree.error(f"outputs[{i}]", f"{name!r} is not an output of {run}{on} "
+                             f"(outputs: {', '.join(names)})")
     return tuple(raw)
 
 
@@ -191,16 +215,16 @@ def _parse_base(tree: Tree, base_dir: Path) -> Config:
     return load_config(base_path)  # a bad base config reports its own file and line
 
 
-def _parse_fixed(tree: Tree) -> tuple[dict[str, Any], dict[str, str]]:
-    """The study's ``changes``: (dotted key -> value, dotted key -> study path)."""
+def _parse_fixed(tree: Tree, kind: str = "lumped") -> tuple[dict[str, Any], dict[str, str]]:
+    """The study's ``changes`` on a ``kind`` base: (dotted key -> value, dotted key -> study path)."""
     raw_fixed = tree.data.get("changes") or {}
     if not isinstance(raw_fixed, dict):
         raise tree.error("changes", "give {config key: value} applied to every case")
     fixed, fixed_lines = {}, {}
     for n, v in raw_fixed.items():
-        key = resolve_factor(n)
+        key = resolve_factor(n, kind)
         if key is None:
-            raise factor_error(tree, f"changes.{n}", n)
+            raise factor_error(tree, f"changes.{n}", n, kind)
         fixed[key] = as_numbers(v)
         fixed_lines[key] = f"changes.{n}"
     return fixed, fixed_lines
@@ -224,14 +248,15 @@ def _parse_study(tree: Tree, name: str | None, base_dir: Path, base: Config | No
         raise tree.error("run", f"is required: {', '.join(RUNS)}")
     run = choice(tree, "run", data["run"], RUNS)
     threads = number(tree, "threads", data.get("threads", 1), integer=True, minimum=0, maximum=MAX_THREADS)
-    fixed, fixed_lines = _parse_fixed(tree)
+    model = MODELS[base.kind]
+    fixed, fixed_lines = _parse_fixed(tree, base.kind)
 
     kind, keys, raw_cases, shape = parse_design(tree, base, fixed)
     for n, key in keys.items():
         if key in fixed:
             raise tree.error(fixed_lines[key], f"{key} is also a factor of the design ({n})")
-    outputs = _parse_outputs(tree, run)
-    if run == "solve" and base.design is None:
+    outputs = _parse_outputs(tree, run, base.kind)
+    if run == "solve" and model["design"](base) is None:
         raise tree.error("run", f"solve needs a design section in the base config {base.source}")
 
     extra = {} if "simulation.threads" in fixed or "simulation.threads" in keys.values() \
@@ -251,13 +276,17 @@ def _parse_study(tree: Tree, name: str | None, base_dir: Path, base: Config | No
             cfg = base.with_changes(changes)
         except ConfigError as exc:
             raise _case_error(tree, exc, i + 1, inputs, lines, keys, fixed_lines) from None
-        if run == "solve" and cfg.design is None:
-            raise tree.error("run", f"case {i + 1} has no design section to solve")
+        problem = model["case_problem"](cfg, run)  # (key, text): at the line of the value that caused it
+        if problem is not None:
+            if problem[0] == "run":
+                raise tree.error("run", f"case {i + 1} {problem[1]}")
+            raise _case_error(tree, ConfigError(cfg.source, None, *problem), i + 1, inputs, lines, keys,
+                              fixed_lines) from None
         any_unilateral |= cfg.spec.contact == "unilateral"
         cases.append(Case(i, cid, dict(inputs), changes))
     if outputs and run == "simulate" and not any_unilateral:
         for i, o in enumerate(outputs):
-            if o in CONTACT_OUTPUTS:
+            if o in model["contact_outputs"]:
                 raise tree.error(f"outputs[{i}]", f"{o} needs unilateral contact (model.contact: unilateral)")
     return Study(study_name, tree.source, base, run, kind, tuple(keys), dict(keys), tuple(cases),
                  outputs, threads, description, fixed, shape if kind == "grid" else None)

@@ -3,7 +3,8 @@
 :func:`run_case` is what every executor (process pool, thread pool, Dask) calls; it is a
 top-level function of an importable module so that spawn and forkserver workers can find it
 by name. Workers receive plain data only (the base config's raw mapping and the case's
-changes) and build, and cache per process, their own CasADi functions.
+changes) and build, and cache per process, their own CasADi functions. A case runs on its
+config's model (:data:`MODELS`: the lumped runs here, the frame's in :mod:`.frame_worker`).
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from ..config.caveats import with_caveats
 from ..io import plain
 from ..optimize import solve
 from ..simulation import simulate
+from .frame_worker import compute_frame_outputs, select_frame
 from .study import digest
 
 _BASE_CACHE: dict[str, Config] = {}
@@ -126,8 +128,23 @@ def _sweep_outputs(cfg: Config, names: Sequence[str] | None = None) -> dict:
     return out
 
 
+def _lumped_outputs(cfg: Config, run: str, names: Sequence[str] | None = None) -> dict:
+    """The lumped model's outputs of one case (:func:`compute_outputs`)."""
+    if run == "simulate":
+        return _flatten_simulate(impact_summary(simulate(cfg.params, cfg.p, cfg.spec, cfg.settings)))
+    if run == "sweep":
+        return _sweep_outputs(cfg, names)
+    if run == "solve":
+        return _solve_outputs(solve(cfg, log=lambda *a, **k: None))
+    raise ValueError(f"unknown run {run!r}")
+
+
+#: Per model kind: (a case's outputs, the outputs a study keeps).
+MODELS = {"lumped": (_lumped_outputs, _select), "frame": (compute_frame_outputs, select_frame)}
+
+
 def compute_outputs(cfg: Config, run: str, names: Sequence[str] | None = None) -> dict:
-    """Run one case's config and return its flat outputs (numbers and short text).
+    """Run one case's config on its model and return its flat outputs (numbers and short text).
 
     Parameters
     ----------
@@ -142,15 +159,10 @@ def compute_outputs(cfg: Config, run: str, names: Sequence[str] | None = None) -
     Returns
     -------
     dict
-        Output name -> value, in SI units (:data:`racketopt.units.STUDY_OUTPUTS`).
+        Output name -> value: on the lumped model in SI units (:data:`racketopt.units.STUDY_OUTPUTS`), on
+        the frame in the bench's (:data:`racketopt.units.FRAME_STUDY_OUTPUTS`).
     """
-    if run == "simulate":
-        return _flatten_simulate(impact_summary(simulate(cfg.params, cfg.p, cfg.spec, cfg.settings)))
-    if run == "sweep":
-        return _sweep_outputs(cfg, names)
-    if run == "solve":
-        return _solve_outputs(solve(cfg, log=lambda *a, **k: None))
-    raise ValueError(f"unknown run {run!r}")
+    return MODELS[cfg.kind][0](cfg, run, names)
 
 
 def _error_text(exc: BaseException) -> str:
@@ -177,11 +189,13 @@ def run_case(task: dict) -> dict:
     with _RUN_LOCK:
         try:
             cfg = _base_config(task["base"]).with_changes(task["changes"])
-            outputs = _select(compute_outputs(cfg, task["run"], task.get("outputs")), task.get("outputs"), task["run"])
+            names = task.get("outputs")
+            outputs = MODELS[cfg.kind][1](compute_outputs(cfg, task["run"], names), names, task["run"])
             outputs = with_caveats(cfg, outputs)  # each caveated number's text beside it (results.csv)
         except Exception as exc:  # noqa: BLE001 - a failing case is recorded, the study goes on
             status, error, tb = "failed", _error_text(exc), traceback.format_exc(limit=6)
     record = {"case_id": case["id"], "index": case["index"], "inputs": case["inputs"], "status": status,
+              "model": (task["base"]["raw"].get("model") or {}).get("kind", "lumped"),
               "outputs": outputs, "error": error, "wall_time_s": time.perf_counter() - t0,
               "study": task.get("study"), "worker": f"{socket.gethostname()}:{os.getpid()}",
               "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
