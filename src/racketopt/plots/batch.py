@@ -224,6 +224,7 @@ def _lines(summary: StudySummary, names, x_name, group_by):
         if name.startswith("optimum_") and name[8:] in summary.baselines:
             value = summary.baselines[name[8:]]
             ax.axhline(value / ys, color="C2", ls="-.", lw=1, label=f"baseline {name[8:]} = {fmt(value, 6)}")
+        _steady_axis(ax, y[summary.ok] / ys)
         ax.set_xlabel(_factor_label(summary, x_name, xunit))
         ylabel = _label(name, yunit)
         if name.startswith("objective_") and summary.least_change:
@@ -233,6 +234,16 @@ def _lines(summary: StudySummary, names, x_name, group_by):
         if any(h.get_label() and not h.get_label().startswith("_") for h in ax.get_lines()):
             ax.legend(fontsize=8)
     return fig
+
+
+def _steady_axis(ax, y: np.ndarray):
+    """An output that does not change (its spread below 10⁻⁶ of its size: rounding) drawn as the flat line it is,
+    not magnified into an axis of 10⁻⁷ steps around an offset."""
+    y = y[np.isfinite(y)]
+    if y.size and np.ptp(y) <= 1e-6 * max(float(np.abs(y).max()), 1e-300):
+        mid, half = float(np.mean(y)), max(abs(float(np.mean(y))) * 0.01, 1e-12)
+        ax.set_ylim(mid - half, mid + half)
+        ax.ticklabel_format(axis="y", useOffset=False)
 
 
 def _edges(v: np.ndarray) -> np.ndarray:
