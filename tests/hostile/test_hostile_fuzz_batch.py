@@ -61,11 +61,18 @@ def _tiny_design(design: dict) -> dict:
     return {kind: spec[:2]}
 
 
+#: The same on a frame base (model.kind: frame), whose factors are the bench's: a coarse frame, 5-point sweeps.
+TINY_FRAME_CHANGES = {"model.frame.elements": 12, "model.frame.samples": 200, "model.frame.window_ms": 20,
+                      "sweep.points": 5}
+
+
 def _tiny_study(path: Path) -> dict:
     raw = yaml.safe_load(path.read_text())
     raw["base"] = str((path.parent / raw["base"]).resolve())
     raw["design"] = _tiny_design(raw["design"])
-    changes = {k: v for k, v in TINY_CHANGES.items() if raw["run"] == "solve" or not k.startswith("design.")}
+    frame = (yaml.safe_load(Path(raw["base"]).read_text()).get("model") or {}).get("kind") == "frame"
+    tiny = TINY_FRAME_CHANGES if frame else TINY_CHANGES
+    changes = {k: v for k, v in tiny.items() if raw["run"] == "solve" or not k.startswith("design.")}
     raw["changes"] = {**changes, **(raw.get("changes") or {})}
     return raw
 
@@ -165,6 +172,10 @@ def _cheap(study) -> bool:
         return False
     for case in study.cases:
         cfg = study.base.with_changes(case.changes)
+        if cfg.kind == "frame":  # the frame's own sizes (its impacts ignore the lumped simulation settings)
+            if cfg.frame.samples * cfg.frame.elements > 400 * 20 or cfg.sweep.points > 21:
+                return False
+            continue
         if cfg.settings.samples > 2001 or cfg.settings.duration > 0.05 or cfg.sweep.points > 21:
             return False
     return True

@@ -52,7 +52,7 @@ def frame_simulate_outputs(cfg: Config) -> dict:
 def frame_sweep_outputs(cfg: Config) -> dict:
     """One frame sweep's outputs: the sweet spots in cm from the tip, their measures, node, centre of percussion,
     e_A at the centre of the strings; ``sweet_spots_message`` names a spot at an end of the strung face (the
-    extremum may lie beyond it) or a measure missing where the ball had not left (else None)."""
+    extremum may lie beyond it) and any impact whose ball had not left by the window's end (else None)."""
     points = sweep_points(cfg)
     s = frame_sweep(cfg, points=points, threads=max(1, cfg.settings.threads))
     m = s.measures
@@ -68,6 +68,8 @@ def frame_sweep_outputs(cfg: Config) -> dict:
              for kind, (x, _) in s.spots.items() if x in (m.positions[0], m.positions[-1])]
     if not m.released.all():
         notes.append(f"power: the ball had not left at {int((~m.released).sum())} of {points} points")
+    if out["e_apparent_centre"] is None:
+        notes.append("e_apparent_centre: " + NOT_RELEASED)
     out["sweet_spots_message"] = "; ".join(notes) or None
     return out
 
