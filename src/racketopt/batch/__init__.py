@@ -4,7 +4,10 @@ A *study* (a YAML file, or built in code) names a base config, what each case ru
 (``simulate``, ``sweep`` or ``solve``) and a design of cases (``grid``, ``list``, ``lhs``,
 ``centred``: :mod:`.designs`) over factors: dotted config keys (``model.params.k2``,
 ``design.objective.p``, ``simulation.p``, ...) or bare model parameter names (``k2``). The
-whole study is validated before anything runs (:mod:`.study`).
+whole study is validated before anything runs (:mod:`.study`). A study whose base is a frame
+config (``model.kind: frame``) varies the bench's keys (the racket section, ``v0``,
+``model.frame.*``, ``simulation.from_tip_cm``: :mod:`.frame_rules`) and runs the frame's
+simulate, sweep and solve (:mod:`.frame_worker`), its outputs in bench units.
 
 Cases run (:mod:`.run`) on a process pool (``workers``, default the number of cores), on any
 :class:`concurrent.futures.Executor` given by the caller, or on a Dask cluster
