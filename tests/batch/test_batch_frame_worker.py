@@ -135,3 +135,13 @@ def test_frame_outputs_kept_by_name_keep_their_reasons():
     assert set(select_frame(full, ["e_apparent"], "simulate")) == {"e_apparent", "released", "impact_message"}
     solved = {"solve_status": "optimal", "optimum_stiffness_throat": 0.8, "constraint_ra": 68.0, "iterations": 6}
     assert set(select_frame(solved, ["optimum"], "solve")) == {"solve_status", "optimum_stiffness_throat"}
+
+
+def test_a_frame_study_resumes_without_running_its_finished_cases(tmp_path):
+    base = ro.load_config(FRAME_BASE)
+    study = batch.make_study(base, "simulate", {"grid": {"simulation.from_tip_cm": [14, 18]}}, changes=COARSE,
+                             name="resume")
+    first = _run(study, tmp_path)
+    again = batch.run_study(study, tmp_path / "out", workers=0, progress=False, resume=True, log=lambda *a: None)
+    assert first.ran == 2 and again.ran == 0
+    assert [c.outputs for c in again.cases] == [c.outputs for c in first.cases]

@@ -19,6 +19,7 @@ from ..units import FRAME_STUDY_OUTPUTS, PARAMETERS, STUDY_OUTPUTS
 from .factors import base_value, factor_unit
 from .frame_rules import FRAME_PLOT
 from .results import SOLVED, StudyResult, Table
+from .study import MODELS as STUDY_MODELS
 from .study import Study
 
 RESULTS_JSONL, RESULTS_CSV, SUMMARY_PNG, STUDY_JSON, WORKER_LOG = (
@@ -184,7 +185,7 @@ def summary_data(result: StudyResult) -> StudySummary:
         optimal = np.array([v in SOLVED for v in table.column("solve_status")], dtype=bool)
     else:
         optimal = np.ones(len(table.rows), dtype=bool)
-    title = (f"{study.name}: {study.run} of {study.base.name}{' (frame model)' if study.kind == 'frame' else ''} "
+    title = (f"{study.name}: {study.run} of {study.base.name}{STUDY_MODELS[study.kind]['note']} "
              f"over {len(study.cases)} cases "
              f"({study.design} of {' x '.join(study.factors)})")
     n_failed = int((~ok).sum()) + (len(study.cases) - len(result.cases))

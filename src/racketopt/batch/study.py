@@ -56,12 +56,13 @@ def _lumped_case_problem(cfg: Config, run: str) -> tuple[str, str] | None:
 
 
 #: Per model kind of the base: its outputs per run, their families (name prefixes), the outputs that need
-#: unilateral contact, the config's design problem, and what is wrong with one case's config for a run.
+#: unilateral contact, the config's design problem, what is wrong with one case's config for a run, and the
+#: words that name the model after a study or a run ("" for the lumped model, the default).
 MODELS = {
-    "lumped": {"outputs": OUTPUTS, "families": {"simulate": ("spectrum_peak_",), "solve": ("optimum_", "constraint_")},
+    "lumped": {"note": "", "outputs": OUTPUTS, "families": {"simulate": ("spectrum_peak_",), "solve": ("optimum_", "constraint_")},
                "contact_outputs": CONTACT_OUTPUTS, "design": lambda cfg: cfg.design,
                "case_problem": _lumped_case_problem},
-    "frame": {"outputs": FRAME_OUTPUTS, "families": FRAME_FAMILIES, "contact_outputs": (),
+    "frame": {"note": " (frame model)", "outputs": FRAME_OUTPUTS, "families": FRAME_FAMILIES, "contact_outputs": (),
               "design": lambda cfg: cfg.frame_design, "case_problem": frame_case_problem},
 }
 
@@ -152,8 +153,7 @@ class Study:
 
     def describe(self) -> str:
         """One line: run, case count, design and factors (and the model, on a frame base)."""
-        model = " on the frame model" if self.kind == "frame" else ""
-        return (f"study {self.name}: {self.run} x {len(self.cases)} cases{model} "
+        return (f"study {self.name}: {self.run} x {len(self.cases)} cases{MODELS[self.kind]['note']} "
                 f"({self.design} over {', '.join(self.factors)})")
 
 
@@ -177,10 +177,9 @@ def _parse_outputs(tree: Tree, run: str, kind: str = "lumped") -> tuple[str, ...
     if not isinstance(raw, list) or not raw or not all(isinstance(x, str) for x in raw):
         raise tree.error("outputs", f"give a list of output names of {run}")
     names, families = MODELS[kind]["outputs"][run], MODELS[kind]["families"].get(run, ())
-    on = " on a frame base" if kind == "frame" else ""
     for i, name in enumerate(raw):
         if name not in names and not any(name.startswith(f) for f in families):
-            raise tree.error(f"outputs[{i}]", f"{name!r} is not an output of {run}{on} "
+            raise tree.error(f"outputs[{i}]", f"{name!r} is not an output of {run}{MODELS[kind]['note']} "
                              f"(outputs: {', '.join(names)})")
     return tuple(raw)
 
