@@ -43,7 +43,7 @@ BAD = {  # body after "run: RUN", the line, the study key, a piece of the messag
     "model_kind": ("sweep", "changes:\n  model.kind: lumped\ndesign:\n  grid:\n    v0: [20]\n", 5,
                    "changes.model.kind", "the base config's model"),
     "lumped_output": ("sweep", "design:\n  grid:\n    v0: [20]\noutputs: [sweet_spot]\n", 7, "outputs[0]",
-                      "not an output of sweep (frame model)"),
+                      "not an output of sweep on the frame model"),
     "head_below_hand": ("sweep", "changes:\n  racket.length_cm: 57\ndesign:\n  grid:\n    racket.head_size_in2: [100, "
                         "200]\n", 8, "design.grid.racket.head_size_in2[1]", "reaches below the hand"),
     "bounds_off_the_baseline": ("solve", "design:\n  grid:\n    design.variables.string_tension_lb: [[40, 50]]\n", 6,

@@ -145,3 +145,24 @@ def test_a_frame_study_resumes_without_running_its_finished_cases(tmp_path):
     again = batch.run_study(study, tmp_path / "out", workers=0, progress=False, resume=True, log=lambda *a: None)
     assert first.ran == 2 and again.ran == 0
     assert [c.outputs for c in again.cases] == [c.outputs for c in first.cases]
+
+
+def test_racketopt_batch_runs_a_frame_study_file(tmp_path, capsys):
+    from racketopt.cli import main
+
+    path = tmp_path / "study.yaml"
+    path.write_text(f"""name: cli_frame
+base: {FRAME_BASE}
+run: sweep
+changes: {{model.frame.elements: 16, model.frame.samples: 300, model.frame.window_ms: 20, sweep.points: 5}}
+design:
+  grid:
+    racket.string_tension_lb: [50]
+outputs: [vibration_sweet_spot_from_tip_cm, node_from_tip_cm]
+""", encoding="utf-8")
+    assert main(["batch", str(path), "--out", str(tmp_path / "out"), "--workers", "0"]) == 0
+    text = capsys.readouterr().out
+    assert "sweep x 1 cases on the frame model" in text and "1 ok, 0 failed" in text
+    rows = list(csv.DictReader(open(tmp_path / "out" / "results.csv", newline="")))
+    assert {"vibration_sweet_spot_from_tip_cm", "node_from_tip_cm", "sweet_spots_message"} <= set(rows[0])
+    assert "shock_sweet_spot_from_tip_cm" not in rows[0]

@@ -214,7 +214,8 @@ def summary_figure(result: StudyResult):
 
 
 #: Per model kind of the base: the outputs' units, the summary's default outputs per run, provenance.
-MODELS = {"lumped": {"units": STUDY_OUTPUTS, "unit": _lumped_unit, "plot": DEFAULT_PLOT, "record": _lumped_record},
+MODELS = {"lumped": {"units": STUDY_OUTPUTS, "unit": _lumped_unit, "plot": DEFAULT_PLOT,
+                     "record": _lumped_record},
           "frame": {"units": FRAME_STUDY_OUTPUTS, "unit": _frame_unit, "plot": FRAME_PLOT, "record": _frame_record}}
 
 

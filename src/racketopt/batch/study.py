@@ -59,11 +59,12 @@ def _lumped_case_problem(cfg: Config, run: str) -> tuple[str, str] | None:
 #: unilateral contact, the config's design problem, what is wrong with one case's config for a run, and the
 #: words that name the model after a study or a run ("" for the lumped model, the default).
 MODELS = {
-    "lumped": {"note": "", "outputs": OUTPUTS, "families": {"simulate": ("spectrum_peak_",), "solve": ("optimum_", "constraint_")},
+    "lumped": {"note": "", "outputs": OUTPUTS,
+               "families": {"simulate": ("spectrum_peak_",), "solve": ("optimum_", "constraint_")},
                "contact_outputs": CONTACT_OUTPUTS, "design": lambda cfg: cfg.design,
                "case_problem": _lumped_case_problem},
-    "frame": {"note": " (frame model)", "outputs": FRAME_OUTPUTS, "families": FRAME_FAMILIES, "contact_outputs": (),
-              "design": lambda cfg: cfg.frame_design, "case_problem": frame_case_problem},
+    "frame": {"note": " on the frame model", "outputs": FRAME_OUTPUTS, "families": FRAME_FAMILIES,
+              "contact_outputs": (), "design": lambda cfg: cfg.frame_design, "case_problem": frame_case_problem},
 }
 
 
