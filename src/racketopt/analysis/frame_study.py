@@ -2,7 +2,8 @@
 
 The sweep runs over the strung face (its top 1 cm below the tip, its length that of an oval
 head of the config's area: docs/racket.md) at one ball speed against a stationary racket,
-and reads the three measures of :mod:`.frame_measures` at every point.
+and reads the three measures of :mod:`.frame_measures` at every point. :func:`live_sweep`
+finds the same sweet spots from a quarter of the impacts (the explorer's).
 """
 
 from __future__ import annotations
@@ -16,10 +17,14 @@ from ..config.racket import FRAME_AT_TIP, HEAD_ASPECT, IN
 from ..config.schema import Config
 from ..model.frame.model import FrameModel, build_frame, sheet_of
 from ..simulation.frame_runs import FrameRuns, run_frame
-from .frame_measures import ImpactMeasures, measures, sweet_spots
+from .frame_measures import MEASURES, ImpactMeasures, measures, refined_extremum, sweet_spots
 
 #: Sweep points over the strung face (odd: one at its centre).
 SWEEP_POINTS = 81
+#: Points of :func:`live_sweep`'s first pass (every 8th of the 81: 3.3 cm apart on a 100 in² head).
+LIVE_POINTS = 11
+#: Passes of :func:`live_sweep` after its first (each adds the points it still lacks; two suffice almost always).
+LIVE_PASSES = 5
 
 
 @lru_cache(maxsize=32)
@@ -89,3 +94,83 @@ def frame_impact(cfg: Config, from_butt: float, v0: float | None = None) -> tupl
     model = frame_of(cfg)
     runs = run_frame(model, [from_butt], cfg.params.v0 if v0 is None else float(v0))
     return runs, measures(runs)
+
+
+def _joined(parts: list[ImpactMeasures]) -> ImpactMeasures:
+    """The measures of several runs as one, sorted by position."""
+    fields = {name: np.concatenate([getattr(p, name) for p in parts]) for name in ImpactMeasures.__dataclass_fields__}
+    order = np.argsort(fields["positions"])
+    return ImpactMeasures(**{name: values[order] for name, values in fields.items()})
+
+
+def _row(m: ImpactMeasures, r: int) -> ImpactMeasures:
+    """Row ``r`` of ``m`` as measures of one point."""
+    return ImpactMeasures(**{name: getattr(m, name)[r:r + 1] for name in ImpactMeasures.__dataclass_fields__})
+
+
+def _subset(runs: FrameRuns, rows: slice) -> FrameRuns:
+    return FrameRuns(runs.t, runs.positions[rows], runs.v0, {k: v[rows] for k, v in runs.outputs.items()},
+                     runs.integrated[rows])
+
+
+def _missing(known: dict, grid: np.ndarray, name: str, largest: bool, predict: bool) -> set:
+    """The grid indices still needed to refine ``name`` as on the full grid: the known extremum's two
+    neighbours (with ``predict``, instead the three nearest the vertex of the coarse samples' parabola)."""
+    index = np.array(sorted(known))
+    values = np.array([known[i].of(name)[0] for i in index])
+    if not np.any(np.isfinite(values)):
+        return set()
+    if predict:
+        x, _ = refined_extremum(grid[index], values, largest)
+        k = int(round((x - grid[0]) / (grid[1] - grid[0])))
+        want = {k - 1, k, k + 1}
+    else:
+        j = index[int(np.nanargmax(values) if largest else np.nanargmin(values))]
+        want = {j - 1, j + 1}
+    return {i for i in want if 0 <= i < grid.size and i not in known}
+
+
+def live_sweep(model: FrameModel, face: tuple[float, float], v0: float, extra=(), coarse: int = LIVE_POINTS,
+               points: int = SWEEP_POINTS, threads: int = 2) -> tuple[FrameSweep, FrameRuns | None]:
+    """The sweet spots of :func:`sweep_model` from a few of its ``points`` impacts, for a live view.
+
+    A first pass runs every k-th point of the ``points`` grid (``coarse`` of them, both ends
+    included) and the ``extra`` positions [m from the butt] in the same call; then each measure's
+    extremum is walked on the full grid: the points nearest the vertex of the coarse samples'
+    parabola, then the missing neighbours of the known extremum, until the extremum and its two
+    neighbours are known. Its refinement (:func:`.frame_measures.refined_extremum` through those
+    three) is then the full sweep's, to rounding, wherever the measure has one extremum between
+    the coarse samples beside the coarse extremum (a measure with two minima there can differ).
+
+    Returns
+    -------
+    (FrameSweep, FrameRuns or None)
+        The sweep over the points run (sorted; the curve is drawn through them) and the runs at
+        ``extra`` (None without).
+    """
+    if (points - 1) % (coarse - 1):
+        raise ValueError(f"{coarse} coarse points do not lie on a grid of {points}")
+    grid = np.linspace(face[0], face[1], points)
+    extra = np.atleast_1d(np.asarray(extra, dtype=float))
+    first = list(range(0, points, (points - 1) // (coarse - 1)))
+    runs = run_frame(model, np.concatenate([grid[first], extra]), v0, threads)
+    m = measures(runs)
+    known = {i: _row(m, r) for r, i in enumerate(first)}
+    at_extra = _subset(runs, slice(len(first), None)) if extra.size else None
+    for attempt in range(LIVE_PASSES):
+        need = set().union(*(_missing(known, grid, name, more, attempt == 0) for name, (_, more) in MEASURES.items()))
+        if not need:
+            break
+        index = sorted(need)
+        m = measures(run_frame(model, grid[index], v0, threads))
+        known.update({i: _row(m, r) for r, i in enumerate(index)})
+    index = np.array(sorted(known))
+    swept = _joined([known[i] for i in index])
+    spots = {}
+    for name, (_, more) in MEASURES.items():
+        values = swept.of(name)
+        j = int(np.nanargmax(values) if more else np.nanargmin(values))
+        near = [k for k in (j - 1, j, j + 1) if 0 <= k < index.size and abs(index[k] - index[j]) <= 1]
+        spots[name] = refined_extremum(swept.positions[near], values[near], more)
+    node = model.sheet.length - model.node_from_tip()
+    return FrameSweep(model, v0, swept, spots, node, model.percussion_centre()), at_extra

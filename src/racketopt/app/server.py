@@ -15,9 +15,13 @@ from bokeh.application.handlers.function import FunctionHandler
 from bokeh.server.connection import ServerConnection
 from bokeh.server.server import Server
 
+from . import open_session
+from .frame_page import FramePage
 from .page import ExplorerPage
 from ..errors import BadInput, ParameterError
-from .session import ExplorerSession
+
+#: The page of each model kind's session.
+PAGES = {"lumped": ExplorerPage, "frame": FramePage}
 
 
 def send_updates_whole() -> bool:
@@ -63,7 +67,8 @@ def send_updates_whole() -> bool:
 def make_application(config_path: str | None) -> Application:
     """The Bokeh application: every new browser tab gets its own session of the config."""
     try:  # validate once, before the server starts: a design beyond the exact solution's budget too
-        ExplorerSession.from_path(config_path)
+        # (on a frame config this also builds the frame and its runners once for every tab)
+        open_session(config_path)
     except ParameterError as exc:  # the explorer has no CVODES to fall back on
         why = str(exc).removeprefix("simulation.integrator: exact: ")
         why = why.replace(", or use simulation.integrator: cvodes", "")
@@ -72,7 +77,8 @@ def make_application(config_path: str | None) -> Application:
 
     def make_document(doc):
         doc.title = "racketopt explorer"
-        ExplorerPage(ExplorerSession.from_path(config_path), doc)
+        session = open_session(config_path)
+        PAGES[session.kind](session, doc)
 
     return Application(FunctionHandler(make_document))
 

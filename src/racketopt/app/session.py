@@ -159,6 +159,8 @@ class ExplorerSession:
         The config as loaded (its design problem, if any, can be solved in the background).
     """
 
+    kind = "lumped"
+
     def __init__(self, cfg: Config, workdir: str | Path | None = None):
         self.baseline = cfg
         #: The working folder: relative save paths lie in it; bare file names go to ``results/<name>/``.

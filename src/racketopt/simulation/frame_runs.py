@@ -67,9 +67,14 @@ def _options(model: FrameModel) -> dict:
             "disable_internal_warnings": True, "show_eval_warnings": False}
 
 
-@lru_cache(maxsize=16)
-def _runner(model: FrameModel, samples: int, threads: int) -> ca.Function:
-    """``f(phi[n x CHUNK], v0[1 x CHUNK]) -> states`` over the first ``samples`` intervals of the grid."""
+@lru_cache(maxsize=32)
+def _runner(model: FrameModel, samples: int, threads: int, chunk: int = CHUNK) -> ca.Function:
+    """``f(phi[n x chunk], v0[1 x chunk]) -> states`` over the first ``samples`` intervals of the grid.
+
+    A call integrates ``chunk`` points however many are asked for (the rest padded), so a run of
+    fewer points than :data:`CHUNK` gets a runner of its own size (the explorer's single impacts and
+    short sweeps: one point cost the 81 of a full chunk).
+    """
     dyn = model.dynamics
     ode, _ = dyn.functions()
     y = ca.SX.sym("y", dyn.n_states)
@@ -80,25 +85,26 @@ def _runner(model: FrameModel, samples: int, threads: int) -> ca.Function:
     integ = ca.integrator("frame_impact", "cvodes", {"x": y, "p": phi, "ode": ode(y, phi)}, 0.0, grid, _options(model))
     y0 = ca.vertcat(ca.DM.zeros(dyn.n_states - 1), v0)
     states = ca.horzcat(y0, integ(x0=y0, p=phi)["xf"])
-    return ca.Function("frame_run", [phi, v0], [states]).map(CHUNK, "thread", threads)
+    return ca.Function("frame_run", [phi, v0], [states]).map(chunk, "thread", threads)
 
 
 def _integrate(model: FrameModel, phi: np.ndarray, v0: float, samples: int, threads: int) -> np.ndarray:
     """States ``(points, states, samples + 1)`` by CVODES, the points in chunks."""
-    runner = _runner(model, samples, max(1, int(threads)))
+    size = min(CHUNK, phi.shape[1])
+    runner = _runner(model, samples, max(1, int(threads)), size)
     ns = model.dynamics.n_states
     out = []
-    for start in range(0, phi.shape[1], CHUNK):
-        chunk = phi[:, start:start + CHUNK]
-        pad = CHUNK - chunk.shape[1]
+    for start in range(0, phi.shape[1], size):
+        chunk = phi[:, start:start + size]
+        pad = size - chunk.shape[1]
         full = np.hstack([chunk, np.repeat(chunk[:, -1:], pad, axis=1)]) if pad else chunk
         try:
             with interruptible(), quiet_native_output():          # Ctrl-C, and no CasADi dumps on a failure
-                res = np.array(runner(full, np.full((1, CHUNK), v0)))
+                res = np.array(runner(full, np.full((1, size), v0)))
         except RuntimeError as exc:
             raise IntegrationError("CV_FAILURE", "tighten model.frame.rtol/atol or shorten the window",
                                    f"a frame impact at v0 = {v0:g} m/s ({str(exc).splitlines()[-1][:120]})") from None
-        out.append(res.reshape(ns, CHUNK, samples + 1).transpose(1, 0, 2)[:CHUNK - pad])
+        out.append(res.reshape(ns, size, samples + 1).transpose(1, 0, 2)[:size - pad])
     return np.concatenate(out, axis=0)
 
 
@@ -125,6 +131,20 @@ def _free_system(model: FrameModel, phi_p: np.ndarray) -> np.ndarray:
     return a
 
 
+def _exp_grid(lam: np.ndarray, dt: float, steps: int) -> np.ndarray:
+    """``exp(lam k dt)`` for ``k = 0 .. steps``, as ``(points, lin, steps + 1)``.
+
+    Each as the product ``exp(lam j b dt) exp(lam i dt)`` with ``k = j b + i``, ``b`` about
+    ``sqrt(steps)``: 2 sqrt(steps) complex exponentials instead of ``steps`` (they were most of the
+    exact solution's time), to rounding the same numbers (a few 1e-14 of their size).
+    """
+    b = int(np.ceil(np.sqrt(steps + 1)))
+    c = -(-(steps + 1) // b)
+    fine = np.exp(lam[:, :, None] * (dt * np.arange(b)))
+    coarse = np.exp(lam[:, :, None] * (dt * b * np.arange(c)))
+    return (coarse[:, :, :, None] * fine[:, :, None, :]).reshape(*lam.shape, c * b)[:, :, :steps + 1]
+
+
 def _propagate(model: FrameModel, phi: np.ndarray, start: np.ndarray, steps: int) -> np.ndarray:
     """The exact solution after the ball has left: states ``(points, states, steps + 1)`` from ``start``.
 
@@ -143,8 +163,10 @@ def _propagate(model: FrameModel, phi: np.ndarray, start: np.ndarray, steps: int
     if model.grip is not None:
         lam, vec = np.linalg.eig(systems)
         coef = np.linalg.solve(vec, y0[:, :, None].astype(complex))[:, :, 0]       # (points, lin)
-        times = dt * np.arange(steps + 1)
-        y[:] = np.einsum("pij,pj,pjs->pis", vec, coef, np.exp(lam[:, :, None] * times)).real
+        # Re((V diag(c)) exp(L t)) as two real batched products: the three-operand einsum took 4 ms a
+        # point, a complex product as long again where OpenBLAS threads it on a busy machine
+        weights, waves = vec * coef[:, None, :], _exp_grid(lam, dt, steps)
+        y[:] = np.matmul(weights.real, waves.real) - np.matmul(weights.imag, waves.imag)
     else:
         step = expm(systems * dt)
         y[:, :, 0] = y0

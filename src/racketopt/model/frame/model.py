@@ -183,6 +183,12 @@ class FrameModel:
         displacement. The frame is the strung one at rest (the bed's mass riding at the centre
         of the strings), as for the free frequencies beside them.
         """
+        lam, _ = self._held_eigen()
+        wn = np.abs(lam)
+        return wn / (2 * np.pi), -lam.real / wn
+
+    def _held_eigen(self) -> tuple[np.ndarray, np.ndarray]:
+        """The hand-held bending modes' eigenvalues (ascending in ``|lambda|``) and modal vectors ``(n, modes)``."""
         dyn = build_dynamics(self.modes, self.setup.damping_ratio, self.grip, HAND_POINT, self.ball, self.bed)
         n = dyn.n
         a = np.block([[np.zeros((n, n)), np.eye(n)], [-dyn.stiffness, -dyn.damping]])
@@ -191,10 +197,31 @@ class FrameModel:
         lam, vec = lam[up], vec[:n, up]
         bending = np.sum(np.abs(vec[2:]) ** 2, axis=0) / np.sum(np.abs(vec) ** 2, axis=0)
         keep = bending > 0.5
-        lam = lam[keep]
-        wn = np.abs(lam)
-        order = np.argsort(wn)
-        return wn[order] / (2 * np.pi), -lam.real[order] / wn[order]
+        lam, vec = lam[keep], vec[:, keep]
+        order = np.argsort(np.abs(lam))
+        return lam[order], vec[:, order]
+
+    def held_mode_shapes(self, x, count: int = 3) -> tuple[np.ndarray, list[np.ndarray]]:
+        """The first ``count`` hand-held bending modes along the frame: shapes at ``x`` [m from the butt]
+        ``(count, len(x))`` and each one's nodes [m from the butt].
+
+        A damped mode's shape is complex (the hand's dashpot puts the frame's parts out of phase):
+        shown is its real part once the mode is turned so that its largest displacement over
+        ``x`` is real and positive, normalised to 1 there; the nodes are that curve's sign changes
+        (linear between the points of ``x``). Frequencies and damping: :meth:`held_modes`. A free
+        racket's (no hand) are its free modes.
+        """
+        x = np.asarray(x, dtype=float)
+        _, vec = self._held_eigen()
+        waves = self.modes.at(x) @ vec[:, :count]                      # (points, modes), complex
+        top = waves[np.argmax(np.abs(waves), axis=0), np.arange(waves.shape[1])]
+        shapes = (waves * (np.abs(top) / top)).real.T
+        shapes = shapes / np.abs(shapes).max(axis=1, keepdims=True)
+        nodes = []
+        for w in shapes:
+            i = np.flatnonzero(np.sign(w[:-1]) * np.sign(w[1:]) < 0)
+            nodes.append(x[i] + (x[i + 1] - x[i]) * w[i] / (w[i] - w[i + 1]))
+        return shapes, nodes
 
 
 def build_frame(sheet: FrameSheet, setup: FrameSetup, ball: BallLaw = BALL,

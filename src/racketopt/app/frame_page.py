@@ -1,0 +1,288 @@
+"""The explorer's page of a frame config: Bokeh widgets and figures over a :class:`FrameExplorerSession`.
+
+Every knob goes to the session, which validates it as the config's value and computes the views;
+this module only moves the session's numbers into the page's data sources (nothing here
+computes physics). The layout, the one-message updates and the steady axes are the lumped
+page's (:mod:`.page`).
+"""
+
+from __future__ import annotations
+
+import html
+
+import numpy as np
+from bokeh.layouts import column, row
+from bokeh.models import Button, ColumnDataSource, Div, Range1d, Select, Slider, TabPanel, Tabs, TapTool, TextInput
+from bokeh.plotting import figure
+
+from ..analysis.frame_outputs import LABELS
+from ..config.frame_section import HANDS
+from ..units import bench_value
+from .frame_session import FRAME_KNOBS, FRAME_RANGES, FrameExplorerSession, FrameViews
+from .page import BASELINE, CURRENT, PAGE_TEMPLATE, _numbers_html, steady_range
+from .sources import padded
+
+#: The tabs of views, in the order the page shows them.
+CURVES_TAB, MODES_TAB = 0, 1
+#: Colours of the three measures and of the modes.
+MEASURE_COLORS = {"vibration": "#d62728", "shock": "#9467bd", "power": "#2ca02c"}
+MODE_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c")
+NOTE = {"color": "#b00020", "font-size": "90%"}
+
+
+def curves_tab(v: FrameViews) -> dict:
+    """Columns of the curves tab: the measures along the face [cm from the tip], their sweet spots,
+    the node, the centre of percussion, the chosen point and its handle vibration [ms, m/s]."""
+    cols = {"axis": v.from_tip_cm, "vibration": v.vibration, "shock": v.shock / 1e3, "power": v.e_apparent,
+            "node": [v.node_cm], "cop": [v.percussion_cm], "point": [v.point_cm],
+            "t": v.t_ms, "handle": v.handle_vibration}
+    for name, (cm, value) in v.spots.items():
+        cols[f"{name}_spot"] = [cm]
+        cols[f"{name}_y"] = [value / 1e3 if name == "shock" else value]
+    return padded(cols)
+
+
+def modes_tab(v: FrameViews) -> dict:
+    """Columns of the modes tab: the free and hand-held shapes along the frame and their nodes [cm from the tip]."""
+    cols = {"x": v.shape_cm}
+    for i in range(3):
+        cols[f"free{i}"] = v.free_shapes[i] if i < len(v.free_shapes) else np.zeros_like(v.shape_cm)
+        held = v.held_shapes
+        cols[f"held{i}"] = held[i] if held is not None and i < len(held) else np.full_like(v.shape_cm, np.nan)
+    free_nodes = np.concatenate(v.free_nodes) if v.free_nodes else np.array([])
+    held_nodes = np.concatenate(v.held_nodes) if v.held_nodes else np.array([])
+    cols.update(free_nodes=free_nodes, free_zero=np.zeros_like(free_nodes), held_nodes=held_nodes,
+                held_zero=np.zeros_like(held_nodes))
+    return padded(cols)
+
+
+def _frequencies_html(v: FrameViews) -> str:
+    free = ", ".join(f"{f:.1f}" for f in v.free_hz)
+    text = f"bending frequencies, free frame: {free} Hz"
+    if v.held_hz is not None:
+        text += "; hand-held: " + ", ".join(f"{f:.1f}" for f in v.held_hz) + " Hz"
+    else:
+        text += " (a free racket: no hand-held modes)"
+    return f"<p style='font-size:90%'>{text}. Nodes marked on the axis (circles free, crosses hand-held).</p>"
+
+
+class FramePage:
+    """The widgets, figures and callbacks of one browser session on a frame config."""
+
+    def __init__(self, session: FrameExplorerSession, doc):
+        self.session, self.doc = session, doc
+        self.tab_sources = [ColumnDataSource(curves_tab(session.current_views), name="curve_views"),
+                            ColumnDataSource(modes_tab(session.current_views), name="mode_views")]
+        self.base_curves = ColumnDataSource(curves_tab(session.baseline_views))
+        self._stale: set[int] = set()
+        self._updates = 0
+        self.sweet_text = Div(text=self._spot_text(session.current_views), name="sweet_spot",
+                              css_classes=["sweet-spot"], width=760, height=24, disable_math=True)
+        self.numbers = Div(text=_numbers_html(session.number_rows(), session.number_caveats()), name="numbers",
+                           width=640, height=560, disable_math=True)
+        self.frequencies = Div(text=_frequencies_html(session.current_views), width=640, disable_math=True)
+        self.message = Div(text="", name="message", styles={"color": "#b00020"})
+        #: Knob name -> (slider or None, entry or select, its message).
+        self.knob_widgets: dict[str, tuple] = {}
+        self._pending: dict[str, object] = {}
+        self._scheduled = False
+        self._refreshing = False
+        for root in self._layout():
+            self.doc.add_root(root)
+        self.doc.template = PAGE_TEMPLATE
+
+    # ------------------------------------------------------------------ layout
+
+    def _spot_text(self, v: FrameViews) -> str:
+        spots = ", ".join(f"{name} {bench_value(cm, 'cm')}" for name, (cm, _v) in v.spots.items())
+        return (f"<b>sweet spots (cm from the tip): <span id='spot'>{spots}</span></b>; node of mode 1 "
+                f"{bench_value(v.node_cm, 'cm')} (views in <span id='views-ms'>{v.compute_ms:.1f}</span> ms)"
+                f"<span id='views-n' hidden>{self._updates}</span>")
+
+    def _numeric_knob(self, name: str, label: str, lo: float, hi: float, step: float, value: float):
+        """A slider with a typed entry and a message line."""
+        lo, hi = min(lo, value), max(hi, value)
+        slider = Slider(start=lo, end=hi, value=value, step=step, title=label, format="0[.]0", width=330,
+                        name=f"slider_{name}", css_classes=[f"knob-{name}"])
+        entry = TextInput(value=f"{value:.6g}", width=110, name=f"entry_{name}", css_classes=[f"entry-{name}"])
+        note = Div(text="", name=f"note_{name}", styles=NOTE, width=330, height=18, css_classes=[f"note-{name}"])
+        slider.on_change("value_throttled", lambda _a, _o, new, n=name: self._set(n, new))
+        entry.on_change("value", lambda _a, _o, new, n=name: self._set(n, new))
+        self.knob_widgets[name] = (slider, entry, note)
+        return column(row(slider, entry), note)
+
+    def _layout(self):
+        knobs = self.session.knobs()
+        top, bottom = self.session.face_cm()
+        items = [Div(text="<h3>Impact</h3><p>a ball at v0 on the stationary racket</p>"),
+                 self._numeric_knob("point_cm", "impact point [cm from the tip]", round(top, 1), round(bottom, 1),
+                                    0.1, self.session.point_cm)]
+        lo, hi = FRAME_RANGES["v0"]
+        items.append(self._numeric_knob("v0", FRAME_KNOBS["v0"][1], lo, hi, 0.5, float(knobs["v0"])))
+        hand = Select(title="the racket in the hand (held) or hanging free", value=knobs["hand"], options=list(HANDS), name="hand",
+                      css_classes=["select-hand"])
+        hand_note = Div(text="", styles=NOTE, width=330, css_classes=["note-hand"])
+        hand.on_change("value", lambda _a, _o, new: self._set("hand", new))
+        self.knob_widgets["hand"] = (None, hand, hand_note)
+        items += [column(hand, hand_note), Div(text="<h3>Stringing</h3>")]
+        lo, hi = FRAME_RANGES["tension_lb"]
+        items.append(self._numeric_knob("tension_lb", FRAME_KNOBS["tension_lb"][1], lo, hi, 0.5,
+                                        float(knobs["tension_lb"])))
+        items.append(Div(text="<h3>Spec sheet</h3><p>the frame is fitted to these (docs/frame.md)</p>"))
+        for name in ("mass_g", "balance_cm", "swingweight_kgcm2", "ra", "frequency_hz"):
+            if name in knobs:
+                entry = TextInput(title=FRAME_KNOBS[name][1], value=f"{knobs[name]:g}", width=200,
+                                  name=f"spec_{name}", css_classes=[f"spec-{name}"])
+                note = Div(text="", styles=NOTE, width=330, css_classes=[f"note-{name}"])
+                entry.on_change("value", lambda _a, _o, new, n=name: self._set(n, new))
+                self.knob_widgets[name] = (None, entry, note)
+                items.append(column(entry, note))
+        reset = Button(label="back to the baseline", name="reset")
+        reset.on_click(self._reset)
+        items += [reset, self.message]
+        for item in items:  # each knob a root of its own (see page.py)
+            item.tags = [*item.tags, "left"]
+        return (*items, self.sweet_text, column(self._figures(), name="views"), self.numbers)
+
+    def _measure_figure(self, name: str, x_range, marks: tuple[str, str]):
+        """One measure along the face: the baseline (dashed), the current curve, its sweet spot, a reference line."""
+        src = self.tab_sources[CURVES_TAB]
+        ylabel = "initial shock at the hand [10³ m/s²]" if name == "shock" else LABELS[name].replace("^2", "²")
+        fig = figure(height=200, width=760, x_range=x_range, y_range=Range1d(), x_axis_label="impact point [cm from the tip]",
+                     y_axis_label=ylabel, tools="tap,pan,wheel_zoom,reset", name=f"{name}_figure",
+                     title={"vibration": "Handle vibration (RMS of the bending velocity at the hand)",
+                            "shock": "Initial shock at the hand (peak rigid-body acceleration during contact)",
+                            "power": "Power: apparent COR e_A (stationary racket)"}[name])
+        color = MEASURE_COLORS[name]
+        fig.line("axis", name, source=self.base_curves, color=BASELINE, line_dash="dashed", line_width=2,
+                 legend_label="baseline")
+        fig.line("axis", name, source=src, color=color, line_width=2, legend_label="current")
+        points = fig.scatter("axis", name, source=src, size=5, color=color, alpha=0.4)
+        fig.scatter(f"{name}_spot", f"{name}_y", source=src, size=12, marker="diamond", color="black",
+                    legend_label=f"{name} sweet spot")
+        column_name, label = marks
+        fig.vspan(x=column_name, source=src, line_color="#555555", line_dash="dashed", legend_label=label)
+        fig.vspan(x="point", source=src, line_color="#1f77b4", line_dash="dotted", line_width=2)
+        fig.legend.label_text_font_size = "8pt"
+        fig.add_layout(fig.legend[0], "right")    # beside the plot: the curves run under any corner
+        tap = fig.select_one(TapTool)
+        tap.renderers = [points]
+        self._steady.append((fig.y_range, (name,), (name,)))
+        return fig
+
+    def _figures(self):
+        x_range = Range1d()
+        self._steady = [(x_range, ("axis",), ("axis",))]
+        curves = [self._measure_figure("vibration", x_range, ("node", "node of mode 1")),
+                  self._measure_figure("shock", x_range, ("cop", "centre of percussion (hand)")),
+                  self._measure_figure("power", x_range, ("node", "node of mode 1"))]
+        self.tab_sources[CURVES_TAB].selected.on_change("indices", self._tapped)
+        history = figure(height=220, width=640, title="Handle vibration at the chosen point (bending velocity at the "
+                         "hand)", x_axis_label="time after first touch [ms]", y_axis_label="velocity [m/s]",
+                         x_range=Range1d(), y_range=Range1d(), name="history_figure")
+        history.line("t", "handle", source=self.tab_sources[CURVES_TAB], color=CURRENT)
+        self._steady += [(history.x_range, ("t",), ()), (history.y_range, ("handle",), ())]
+        self._fit_ranges()
+        shapes = figure(height=320, width=640, title="Mode shapes along the frame (solid: free; dashed: hand-held)",
+                        x_axis_label="position [cm from the tip]", y_axis_label="displacement (normalised) [-]",
+                        name="modes_figure")
+        src = self.tab_sources[MODES_TAB]
+        for i, color in enumerate(MODE_COLORS):
+            shapes.line("x", f"free{i}", source=src, color=color, line_width=2, legend_label=f"mode {i + 1}")
+            shapes.line("x", f"held{i}", source=src, color=color, line_dash="dashed", line_width=2)
+        shapes.scatter("free_nodes", "free_zero", source=src, size=8, color="black", fill_color="white")
+        shapes.scatter("held_nodes", "held_zero", source=src, size=9, marker="x", color="black")
+        shapes.add_layout(shapes.legend[0], "right")
+        self.tabs = Tabs(tabs=[TabPanel(child=column(*curves, history), title="sweet spots and the handle"),
+                               TabPanel(child=column(shapes, self.frequencies), title="mode shapes")])
+        self.tabs.on_change("active", lambda _a, _o, new: self._tab_shown(new))
+        return self.tabs
+
+    # ------------------------------------------------------------------ callbacks
+
+    def _set(self, name: str, value):
+        """Record a knob's new value; one computation applies the latest values of the moved knobs."""
+        if self._refreshing:
+            return
+        self._pending[name] = value
+        if not self._scheduled:
+            self._scheduled = True
+            self.doc.add_next_tick_callback(self._apply_pending)
+
+    def _apply_pending(self):
+        self._scheduled = False
+        pending, self._pending = self._pending, {}
+        changed = False
+        for name, value in pending.items():
+            if name == "point_cm":
+                ok, message = self.session.choose_point(value)
+            else:
+                ok, message = self.session.set_knob(name, value)
+            note = self.knob_widgets[name][2]
+            note.text = "" if ok else f"<span class='msg'>{html.escape(message)}</span>"
+            changed = changed or ok
+        if changed:
+            self.refresh()
+
+    def _tapped(self, _attr, _old, new):
+        if new:
+            self._set("point_cm", float(self.tab_sources[CURVES_TAB].data["axis"][new[0]]))
+
+    def _fit_ranges(self):
+        current, base = self.tab_sources[CURVES_TAB].data, self.base_curves.data
+        for axis_range, names, base_names in self._steady:
+            steady_range(axis_range, *(current[n] for n in names), *(base[n] for n in base_names))
+
+    def _tab_data(self, tab: int) -> dict:
+        v = self.session.current_views
+        return curves_tab(v) if tab == CURVES_TAB else modes_tab(v)
+
+    def _tab_shown(self, tab: int):
+        if tab in self._stale:
+            self._stale.discard(tab)
+            self.tab_sources[tab].data = self._tab_data(tab)
+            if tab == CURVES_TAB:
+                self._fit_ranges()
+
+    def _reset(self):
+        self.session.reset()
+        for _slider, _entry, note in self.knob_widgets.values():
+            note.text = ""
+        self.refresh()
+
+    def refresh(self):
+        """Move the session's current views into the page, as one message (see :meth:`.page.ExplorerPage.refresh`)."""
+        self._refreshing = True
+        self.doc.hold("combine")
+        try:
+            self._refresh()
+        finally:
+            self.doc.unhold()
+            self._refreshing = False
+
+    def _refresh(self):
+        v = self.session.current_views
+        active = self.tabs.active
+        self.tab_sources[active].data = self._tab_data(active)
+        if active == CURVES_TAB:
+            self._fit_ranges()
+        self._stale = {tab for tab in range(len(self.tab_sources)) if tab != active}
+        self.numbers.text = _numbers_html(self.session.number_rows(), self.session.number_caveats())
+        text = _frequencies_html(v)
+        if self.frequencies.text != text:
+            self.frequencies.text = text
+        values = {**self.session.knobs(), "point_cm": v.point_cm}
+        for name, (slider, entry, _note) in self.knob_widgets.items():
+            value = values.get(name)
+            if value is None:
+                continue
+            if slider is not None:
+                if value < slider.start or value > slider.end:
+                    slider.start, slider.end = min(slider.start, value), max(slider.end, value)
+                if slider.value != value:
+                    slider.value = value
+            text = value if isinstance(value, str) else (f"{value:.6g}" if slider is not None else f"{value:g}")
+            if entry.value != text:
+                entry.value = text
+        self._updates += 1
+        self.sweet_text.text = self._spot_text(v)  # last: its change means the whole update has arrived
