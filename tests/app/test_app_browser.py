@@ -264,3 +264,38 @@ def test_a_bad_spec_sheet_value_shows_its_message_beside_the_box_without_scrolli
     box.fill("320")
     box.press("Enter")
     page.wait_for_function("() => !document.querySelector('.note-spec-swingweight_kgcm2 .msg')", timeout=30_000)
+
+
+FRAME = ROOT / "configs" / "frame_worst_vibration_pure_drive.yaml"
+
+
+@pytest.fixture(scope="module")
+def frame_page(browser):
+    with contextlib.closing(_serve(FRAME)) as served:  # the server stops with the fixture
+        yield from _open(browser, next(served))
+
+
+def test_a_frame_config_s_page_renders_its_figures_and_follows_a_knob(frame_page):
+    """The page arrives over Bokeh's websocket (``#spot`` is the document's text, rendered), draws the
+    measures along the face and the handle's vibration, then the mode shapes when their tab is shown."""
+    import racketopt as ro
+    from racketopt.analysis.frame_study import frame_sweep
+
+    sweep = frame_sweep(ro.load_config(FRAME))                  # the sweep command's 81 points
+    expected = {name: (sweep.model.sheet.length - x) * 100 for name, (x, _v) in sweep.spots.items()}
+    text = _spot(frame_page)
+    for name, cm in expected.items():
+        assert f"{name} {cm:.1f}" in text
+    assert frame_page.locator("text=mode shapes").count() == 1
+    assert frame_page.locator(".bk-Canvas").count() >= 4 or frame_page.locator("canvas").count() >= 4
+    frame_page.get_by_text("mode shapes").click()
+    frame_page.locator("text=bending frequencies, free frame").wait_for(timeout=30_000)
+    frame_page.get_by_text("sweet spots and the handle").click()
+    updates = lambda: frame_page.locator("#views-n").text_content()  # noqa: E731 - the page's update counter
+    before = updates()
+    entry = frame_page.locator(".entry-tension_lb input")
+    entry.fill("40")
+    entry.press("Enter")
+    _wait_change(frame_page, updates, before, timeout=60.0)
+    assert _number(frame_page, "string tension") == (55.0, 40.0)
+    assert frame_page.locator(".note-tension_lb .msg").count() == 0

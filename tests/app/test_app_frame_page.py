@@ -1,0 +1,63 @@
+"""The frame explorer's page without a browser: a knob is one computation, its message stands beside it,
+and the page's columns are the session's numbers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("bokeh")
+from bokeh.document import Document  # noqa: E402
+
+from racketopt.app import FrameExplorerSession  # noqa: E402
+from racketopt.app.frame_page import CURVES_TAB, MODES_TAB, FramePage  # noqa: E402
+
+SMALL = {"model.frame.elements": 16, "model.frame.bending_modes": 4, "model.frame.window_ms": 20,
+         "model.frame.samples": 100}
+
+
+@pytest.fixture()
+def page(frame_config):
+    session = FrameExplorerSession(frame_config(SMALL))
+    calls = []
+    views = session.views
+    session.views = lambda cfg: calls.append(cfg) or views(cfg)
+    page = FramePage(session, Document())
+    page.calls = calls
+    return page
+
+
+def _move(page, name: str, value):
+    slider = page.knob_widgets[name][0]
+    slider.value = value
+    slider.set_from_json("value_throttled", value)       # as the server applies the browser's patch
+    page._apply_pending()
+
+
+def test_a_knob_computes_once_and_the_page_shows_the_session_s_numbers(page):
+    _move(page, "tension_lb", 48.5)
+    assert len(page.calls) == 1 and not page._pending
+    assert page.session.current.racket.spec.tension_lb == 48.5
+    assert page.knob_widgets["tension_lb"][1].value == "48.5"
+    v, data = page.session.current_views, page.tab_sources[CURVES_TAB].data
+    n = v.from_tip_cm.size
+    assert np.array_equal(data["axis"][:n], v.from_tip_cm) and np.isnan(data["axis"][n:]).all()
+    assert np.array_equal(data["shock"][:n], v.shock / 1e3)
+    assert data["vibration_spot"][0] == v.spots["vibration"][0]
+    assert f"vibration {v.spots['vibration'][0]:.1f}" in page.sweet_text.text
+    page.tabs.active = MODES_TAB                           # a hidden tab gets its data when shown
+    modes = page.tab_sources[MODES_TAB].data
+    assert np.array_equal(modes["free0"], v.free_shapes[0])
+
+
+def test_a_bad_value_is_its_message_beside_the_knob_and_nothing_moves(page):
+    before = page.sweet_text.text
+    entry, note = page.knob_widgets["v0"][1], page.knob_widgets["v0"][2]
+    entry.value = "500"
+    page._apply_pending()
+    assert "model.params.v0" in note.text and "1 to 80 m/s" in note.text
+    assert page.sweet_text.text == before and page.session.current is page.session.baseline
+    ra, ra_note = page.knob_widgets["ra"][1], page.knob_widgets["ra"][2]
+    ra.value = "abc"
+    page._apply_pending()
+    assert "racket.spec.ra" in ra_note.text and page.session.current is page.session.baseline

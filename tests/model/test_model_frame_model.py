@@ -1,0 +1,31 @@
+"""The frame model's hand-held mode shapes against the free modes' own eigensolver."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from racketopt.analysis.frame_study import frame_of
+
+
+def test_a_free_racket_s_held_shapes_are_its_free_modes(frame_config):
+    # without a hand the damped eigenproblem (numpy's eig of the first-order system) holds the
+    # free modes that free_modes finds by its shift-and-invert eigh: the same shapes and nodes
+    model = frame_of(frame_config({"model.frame.hand": "free"}))
+    x = np.linspace(0.0, model.sheet.length, 701)
+    shapes, nodes = model.held_mode_shapes(x, 3)
+    for i in range(3):
+        free = model.modes.at(x)[:, 2 + i]
+        free = free / free[np.argmax(np.abs(free))]
+        assert np.allclose(shapes[i], free, atol=1e-6)
+        assert np.allclose(np.sort(nodes[i]), np.sort(model.modes.nodes(i + 1)), atol=1e-5)
+
+
+def test_the_hand_moves_the_handle_s_node_and_barely_the_head_s(frame_config):
+    held = frame_of(frame_config({"model.frame.hand": "held"}))
+    x = np.linspace(0.0, held.sheet.length, 701)
+    shapes, nodes = held.held_mode_shapes(x, 1)
+    free_nodes = np.sort(held.modes.nodes(1))
+    assert len(nodes[0]) == 2 and np.allclose(np.abs(shapes[0]).max(), 1.0)
+    head = np.sort(nodes[0])[1] - free_nodes[1]
+    handle = np.sort(nodes[0])[0] - free_nodes[0]
+    assert abs(head) < 0.002 < abs(handle)          # the grip pins the handle's node toward the hand
