@@ -61,3 +61,12 @@ def test_a_bad_value_is_its_message_beside_the_knob_and_nothing_moves(page):
     ra.value = "abc"
     page._apply_pending()
     assert "racket.spec.ra" in ra_note.text and page.session.current is page.session.baseline
+
+
+def test_a_knob_draws_the_first_pass_then_its_refined_sweet_spots(page):
+    _move(page, "v0", 30.0)
+    assert "refining" in page.sweet_text.text and not page.session.current_views.exact
+    page._refine()                                            # the timeout callback the page scheduled
+    v = page.session.current_views
+    assert v.exact and "refining" not in page.sweet_text.text
+    assert page.tab_sources[CURVES_TAB].data["vibration_spot"][0] == v.spots["vibration"][0]

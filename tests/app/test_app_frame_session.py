@@ -56,7 +56,9 @@ def test_the_impact_point_is_the_frame_impact_there_and_reruns_only_it(session, 
     cfg = session.current
     runs, m = frame_impact(cfg, cfg.racket.geometry.length - 0.125)
     assert v.point_cm == pytest.approx(12.5)
-    assert np.allclose(v.handle_vibration, runs.outputs["handle_vibration"][0], rtol=1e-9, atol=1e-12)
+    every = max(1, runs.t.size // frame_session.HISTORY_SAMPLES)
+    assert np.allclose(v.handle_vibration, runs.outputs["handle_vibration"][0, ::every], rtol=1e-9, atol=1e-12)
+    assert np.allclose(v.t_ms, runs.t[::every] * 1e3)
     numbers = dict((k, val) for k, (val, _u) in v.numbers.items())
     assert numbers["handle vibration at the point"] == pytest.approx(m.vibration[0], rel=1e-9)
     # a new ball speed runs the impacts again on the same frame, whose modes and shapes are kept
@@ -72,7 +74,8 @@ def test_the_mode_shapes_are_normalised_with_their_nodes_on_the_frame(session):
     assert v.free_shapes.shape == v.held_shapes.shape == (3, v.shape_cm.size)
     assert np.allclose(np.abs(v.free_shapes).max(axis=1), 1.0)
     assert [len(n) for n in v.free_nodes] == [2, 3, 4]             # a free-free beam's k-th mode: k + 1 nodes
-    assert v.numbers["node of mode 1 (free)"][0] == pytest.approx(min(v.free_nodes[0]), abs=1e-9)
+    # the nodes marked on the shapes' 5 mm grid against the frame's own bisection to 1e-9 m
+    assert v.numbers["node of mode 1 (free)"][0] == pytest.approx(min(v.free_nodes[0]), abs=2e-3)
     assert all(0 <= n <= v.shape_cm.max() for nodes in v.free_nodes + v.held_nodes for n in nodes)
 
 
@@ -82,3 +85,16 @@ def test_open_session_gives_each_kind_its_session(tmp_path):
     root = Path(__file__).resolve().parents[2]
     assert open_session(root / "configs" / "frame_worst_vibration_pure_drive.yaml").kind == "frame"
     assert open_session(root / "configs" / "paper_baseline.yaml").kind == "lumped"
+
+
+def test_a_progressive_change_draws_the_first_pass_then_refines_to_the_full_sweep(session, frame_config):
+    session.progressive = True                                      # as the page runs it
+    ok, message = session.set_knob("tension_lb", 62)
+    assert ok, message
+    first = session.current_views
+    assert not first.exact and first.from_tip_cm.size == 11         # the first pass: every 8th of the 81
+    assert session.refine() and session.current_views.exact
+    assert not session.refine()                                     # nothing left to do
+    reference = _spots_cm(frame_sweep(frame_config({**SMALL, "racket.string_tension_lb": 62})))
+    assert {k: c for k, (c, _v) in session.current_views.spots.items()} == pytest.approx(reference, abs=1e-6)
+    assert np.array_equal(session.current_views.handle_vibration, first.handle_vibration)

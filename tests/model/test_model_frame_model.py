@@ -29,3 +29,13 @@ def test_the_hand_moves_the_handle_s_node_and_barely_the_head_s(frame_config):
     head = np.sort(nodes[0])[1] - free_nodes[1]
     handle = np.sort(nodes[0])[0] - free_nodes[0]
     assert abs(head) < 0.002 < abs(handle)          # the grip pins the handle's node toward the hand
+
+
+def test_nodes_read_off_a_5_mm_grid_are_the_bisected_nodes_to_0_02_mm(frame_config):
+    from racketopt.model.frame.model import crossings
+
+    model = frame_of(frame_config())
+    x = np.linspace(0.0, model.sheet.length, 138)                   # 5 mm apart
+    for mode in (1, 2, 3):
+        grid = np.sort(crossings(x, model.modes.at(x)[:, 1 + mode]))
+        assert np.abs(grid - np.sort(model.modes.nodes(mode))).max() < 2e-5

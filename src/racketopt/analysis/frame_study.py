@@ -61,6 +61,8 @@ class FrameSweep:
         The first bending mode's node in the head [m from the butt].
     percussion_centre : float
         The rigid racket's centre of percussion for the hand's pivot [m from the butt].
+    exact : bool
+        Whether the sweet spots are those of the full grid (False: :func:`live_sweep`'s first pass alone).
     """
 
     model: FrameModel
@@ -69,6 +71,7 @@ class FrameSweep:
     spots: dict
     node: float
     percussion_centre: float
+    exact: bool = True
 
     def from_tip(self, x):
         """Positions [m from the butt] as cm from the tip."""
@@ -131,7 +134,8 @@ def _missing(known: dict, grid: np.ndarray, name: str, largest: bool, predict: b
 
 
 def live_sweep(model: FrameModel, face: tuple[float, float], v0: float, extra=(), coarse: int = LIVE_POINTS,
-               points: int = SWEEP_POINTS, threads: int = 2) -> tuple[FrameSweep, FrameRuns | None]:
+               points: int = SWEEP_POINTS, threads: int = 2, refine: bool = True,
+               start: FrameSweep | None = None) -> tuple[FrameSweep, FrameRuns | None]:
     """The sweet spots of :func:`sweep_model` from a few of its ``points`` impacts, for a live view.
 
     A first pass runs every k-th point of the ``points`` grid (``coarse`` of them, both ends
@@ -142,35 +146,49 @@ def live_sweep(model: FrameModel, face: tuple[float, float], v0: float, extra=()
     three) is then the full sweep's, to rounding, wherever the measure has one extremum between
     the coarse samples beside the coarse extremum (a measure with two minima there can differ).
 
+    With ``refine=False`` it stops after the first pass: the sweet spots are then the parabola's
+    through the coarse samples (``exact`` False; up to 2 cm off for the V-shaped shock curve);
+    ``start`` (such a sweep, of the same model, face and v0) goes on from its points.
+
     Returns
     -------
     (FrameSweep, FrameRuns or None)
         The sweep over the points run (sorted; the curve is drawn through them) and the runs at
-        ``extra`` (None without).
+        ``extra`` (None without, or with ``start``).
     """
     if (points - 1) % (coarse - 1):
         raise ValueError(f"{coarse} coarse points do not lie on a grid of {points}")
     grid = np.linspace(face[0], face[1], points)
-    extra = np.atleast_1d(np.asarray(extra, dtype=float))
-    first = list(range(0, points, (points - 1) // (coarse - 1)))
-    runs = run_frame(model, np.concatenate([grid[first], extra]), v0, threads)
-    m = measures(runs)
-    known = {i: _row(m, r) for r, i in enumerate(first)}
-    at_extra = _subset(runs, slice(len(first), None)) if extra.size else None
-    for attempt in range(LIVE_PASSES):
-        need = set().union(*(_missing(known, grid, name, more, attempt == 0) for name, (_, more) in MEASURES.items()))
+    at_extra = None
+    if start is None:
+        extra = np.atleast_1d(np.asarray(extra, dtype=float))
+        first = list(range(0, points, (points - 1) // (coarse - 1)))
+        runs = run_frame(model, np.concatenate([grid[first], extra]), v0, threads)
+        m = measures(runs)
+        known = {i: _row(m, r) for r, i in enumerate(first)}
+        at_extra = _subset(runs, slice(len(first), None)) if extra.size else None
+        exact = False
+    else:
+        m = start.measures
+        index = np.rint((m.positions - grid[0]) / (grid[1] - grid[0])).astype(int)
+        known = {int(i): _row(m, r) for r, i in enumerate(index)}
+        exact = start.exact
+    for attempt in range(LIVE_PASSES if refine else 0):
+        need = set().union(*(_missing(known, grid, name, more, attempt == 0 and not exact)
+                             for name, (_, more) in MEASURES.items()))
         if not need:
             break
         index = sorted(need)
         m = measures(run_frame(model, grid[index], v0, threads))
         known.update({i: _row(m, r) for r, i in enumerate(index)})
+    exact = exact or refine
     index = np.array(sorted(known))
     swept = _joined([known[i] for i in index])
     spots = {}
     for name, (_, more) in MEASURES.items():
         values = swept.of(name)
         j = int(np.nanargmax(values) if more else np.nanargmin(values))
-        near = [k for k in (j - 1, j, j + 1) if 0 <= k < index.size and abs(index[k] - index[j]) <= 1]
+        near = [k for k in (j - 1, j, j + 1) if 0 <= k < index.size and (not exact or abs(index[k] - index[j]) <= 1)]
         spots[name] = refined_extremum(swept.positions[near], values[near], more)
     node = model.sheet.length - model.node_from_tip()
-    return FrameSweep(model, v0, swept, spots, node, model.percussion_centre()), at_extra
+    return FrameSweep(model, v0, swept, spots, node, model.percussion_centre(), exact), at_extra

@@ -32,14 +32,19 @@ NOTE = {"color": "#b00020", "font-size": "90%"}
 
 def curves_tab(v: FrameViews) -> dict:
     """Columns of the curves tab: the measures along the face [cm from the tip], their sweet spots,
-    the node, the centre of percussion, the chosen point and its handle vibration [ms, m/s]."""
+    the node, the centre of percussion and the chosen point (a table of a few dozen rows: the time
+    history has a source of its own, :func:`history_tab`)."""
     cols = {"axis": v.from_tip_cm, "vibration": v.vibration, "shock": v.shock / 1e3, "power": v.e_apparent,
-            "node": [v.node_cm], "cop": [v.percussion_cm], "point": [v.point_cm],
-            "t": v.t_ms, "handle": v.handle_vibration}
+            "node": [v.node_cm], "cop": [v.percussion_cm], "point": [v.point_cm]}
     for name, (cm, value) in v.spots.items():
         cols[f"{name}_spot"] = [cm]
         cols[f"{name}_y"] = [value / 1e3 if name == "shock" else value]
     return padded(cols)
+
+
+def history_tab(v: FrameViews) -> dict:
+    """The handle's vibration at the chosen point: time [ms], velocity [m/s]."""
+    return {"t": np.asarray(v.t_ms, dtype=float), "handle": np.asarray(v.handle_vibration, dtype=float)}
 
 
 def modes_tab(v: FrameViews) -> dict:
@@ -71,9 +76,11 @@ class FramePage:
 
     def __init__(self, session: FrameExplorerSession, doc):
         self.session, self.doc = session, doc
+        session.progressive = True       # a knob draws the sweep's first pass at once, then its refined spots
         self.tab_sources = [ColumnDataSource(curves_tab(session.current_views), name="curve_views"),
                             ColumnDataSource(modes_tab(session.current_views), name="mode_views")]
         self.base_curves = ColumnDataSource(curves_tab(session.baseline_views))
+        self.history = ColumnDataSource(history_tab(session.current_views), name="history_views")
         self._stale: set[int] = set()
         self._updates = 0
         self.sweet_text = Div(text=self._spot_text(session.current_views), name="sweet_spot",
@@ -95,9 +102,11 @@ class FramePage:
 
     def _spot_text(self, v: FrameViews) -> str:
         spots = ", ".join(f"{name} {bench_value(cm, 'cm')}" for name, (cm, _v) in v.spots.items())
-        return (f"<b>sweet spots (cm from the tip): <span id='spot'>{spots}</span></b>; node of mode 1 "
+        state = "" if v.exact else " (refining to the 81-point sweep's)"
+        return (f"<b>sweet spots (cm from the tip): <span id='spot'>{spots}</span></b>{state}; node of mode 1 "
                 f"{bench_value(v.node_cm, 'cm')} (views in <span id='views-ms'>{v.compute_ms:.1f}</span> ms)"
-                f"<span id='views-n' hidden>{self._updates}</span>")
+                f"<span id='views-n' hidden>{self._updates}</span>"
+                f"<span id='views-exact' hidden>{int(v.exact)}</span>")
 
     def _numeric_knob(self, name: str, label: str, lo: float, hi: float, step: float, value: float):
         """A slider with a typed entry and a message line."""
@@ -180,8 +189,8 @@ class FramePage:
         history = figure(height=220, width=640, title="Handle vibration at the chosen point (bending velocity at the "
                          "hand)", x_axis_label="time after first touch [ms]", y_axis_label="velocity [m/s]",
                          x_range=Range1d(), y_range=Range1d(), name="history_figure")
-        history.line("t", "handle", source=self.tab_sources[CURVES_TAB], color=CURRENT)
-        self._steady += [(history.x_range, ("t",), ()), (history.y_range, ("handle",), ())]
+        history.line("t", "handle", source=self.history, color=CURRENT)
+        self._history_ranges = (history.x_range, history.y_range)
         self._fit_ranges()
         shapes = figure(height=320, width=640, title="Mode shapes along the frame (solid: free; dashed: hand-held)",
                         x_axis_label="position [cm from the tip]", y_axis_label="displacement (normalised) [-]",
@@ -223,6 +232,15 @@ class FramePage:
             changed = changed or ok
         if changed:
             self.refresh()
+            if not self.session.current_views.exact:   # after this update has gone to the browser
+                self.doc.add_timeout_callback(self._refine, 5)
+
+    def _refine(self):
+        """The sweep's remaining passes, unless a newer knob move is on its way (its own refinement follows)."""
+        if self._pending or self._scheduled:
+            return
+        if self.session.refine():
+            self.refresh()
 
     def _tapped(self, _attr, _old, new):
         if new:
@@ -232,6 +250,8 @@ class FramePage:
         current, base = self.tab_sources[CURVES_TAB].data, self.base_curves.data
         for axis_range, names, base_names in self._steady:
             steady_range(axis_range, *(current[n] for n in names), *(base[n] for n in base_names))
+        for axis_range, name in zip(self._history_ranges, ("t", "handle")):
+            steady_range(axis_range, self.history.data[name])
 
     def _tab_data(self, tab: int) -> dict:
         v = self.session.current_views
@@ -242,6 +262,7 @@ class FramePage:
             self._stale.discard(tab)
             self.tab_sources[tab].data = self._tab_data(tab)
             if tab == CURVES_TAB:
+                self.history.data = history_tab(self.session.current_views)
                 self._fit_ranges()
 
     def _reset(self):
@@ -249,6 +270,8 @@ class FramePage:
         for _slider, _entry, note in self.knob_widgets.values():
             note.text = ""
         self.refresh()
+        if not self.session.current_views.exact:
+            self.doc.add_timeout_callback(self._refine, 5)
 
     def refresh(self):
         """Move the session's current views into the page, as one message (see :meth:`.page.ExplorerPage.refresh`)."""
@@ -265,6 +288,9 @@ class FramePage:
         active = self.tabs.active
         self.tab_sources[active].data = self._tab_data(active)
         if active == CURVES_TAB:
+            history = self.history.data
+            if not (np.array_equal(history["t"], v.t_ms) and np.array_equal(history["handle"], v.handle_vibration)):
+                self.history.data = history_tab(v)      # (a refinement leaves the point's impact as it was)
             self._fit_ranges()
         self._stale = {tab for tab in range(len(self.tab_sources)) if tab != active}
         self.numbers.text = _numbers_html(self.session.number_rows(), self.session.number_caveats())

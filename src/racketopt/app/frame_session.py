@@ -29,6 +29,7 @@ from ..analysis.frame_study import frame_impact, frame_of, live_sweep, strung_fa
 from ..config import Config, from_dict, load
 from ..config.frame_section import HANDS
 from ..errors import ConfigError, ParameterError
+from ..model.frame.model import crossings
 from .session import COMPUTE_ERRORS, _cannot, _drop, _set, knob_number
 
 #: The knobs of a frame config: name -> (its config key, label). The spec sheet's are shown where the
@@ -45,10 +46,14 @@ FRAME_KNOBS = {
 }
 #: Slider ranges of the numeric knobs (typed values beyond them are taken when the config takes them).
 FRAME_RANGES = {"tension_lb": (30.0, 75.0), "v0": (5.0, 50.0)}
-#: Points along the frame of the mode-shape view.
-SHAPE_POINTS = 341
+#: Points along the frame of the mode-shape view (5 mm apart on a 68.6 cm frame: the nodes marked on it
+#: to 0.02 mm, :func:`racketopt.model.frame.model.crossings`).
+SHAPE_POINTS = 138
 #: Modes shown.
 SHOWN_MODES = 3
+#: About the samples of the time-history view: every k-th of the run, k = samples // HISTORY_SAMPLES (751 of
+#: the default 1501: 8 a period of the 6th mode at 3 kHz; the browser has less to apply per update).
+HISTORY_SAMPLES = 600
 
 
 @dataclass(frozen=True)
@@ -71,7 +76,7 @@ class FrameViews:
         The chosen impact point [cm from the tip].
     t_ms, handle_vibration, contact_force : ndarray
         The impact there: time [ms], the handle's bending velocity at the hand [m/s], the
-        contact force [N].
+        contact force [N] (every k-th sample: :data:`HISTORY_SAMPLES`).
     shape_cm : ndarray
         Positions of the mode shapes [cm from the tip].
     free_shapes, held_shapes : ndarray
@@ -84,6 +89,8 @@ class FrameViews:
         Key numbers by label: (value, unit).
     compute_ms : float
         How long the views took [ms].
+    exact : bool
+        Whether the sweet spots are the 81-point sweep's (False: the first pass's, until :meth:`FrameExplorerSession.refine`).
     """
 
     from_tip_cm: np.ndarray
@@ -106,6 +113,7 @@ class FrameViews:
     held_nodes: list | None
     numbers: dict = field(default_factory=dict)
     compute_ms: float = 0.0
+    exact: bool = True
 
 
 class FrameExplorerSession:
@@ -129,6 +137,9 @@ class FrameExplorerSession:
         self.point_cm = float((model.sheet.length - model.sheet.face_centre) * 100)
         self._frame_cache: tuple | None = None
         self._sweep_cache: tuple | None = None
+        #: With ``progressive`` a change computes the first pass of the sweep only (its curves, the sweet
+        #: spots of its samples) and :meth:`refine` completes it: the page draws the first at once.
+        self.progressive = False
         self.baseline_views = self.current_views = self.views(cfg)
 
     @classmethod
@@ -230,7 +241,7 @@ class FrameExplorerSession:
         free = model.modes.at(x)[:, 2:2 + count].T
         out = {"shape_cm": (length - x) * 100, "free_shapes": free / np.abs(free).max(axis=1, keepdims=True),
                "free_hz": np.asarray(model.modes.frequencies_hz[:count]),
-               "free_nodes": [(length - model.modes.nodes(i + 1)) * 100 for i in range(count)],
+               "free_nodes": [(length - crossings(x, w)) * 100 for w in free],
                "held_shapes": None, "held_hz": None, "held_nodes": None, "spec": None}
         if model.grip is not None:
             shapes, nodes = model.held_mode_shapes(x, count)
@@ -249,9 +260,28 @@ class FrameExplorerSession:
                 runs, _ = frame_impact(cfg, from_butt, v0)
                 self._sweep_cache = (model, v0, sweep, runs)
             return sweep, runs
-        sweep, runs = live_sweep(model, strung_face(cfg), v0, extra=[from_butt])
+        sweep, runs = live_sweep(model, strung_face(cfg), v0, extra=[from_butt], refine=not self.progressive)
         self._sweep_cache = (model, v0, sweep, runs)
         return sweep, runs
+
+    def refine(self) -> bool:
+        """Complete the current views' sweep where it is the first pass alone; whether anything changed.
+
+        The sweet spots become the 81-point sweep's (:func:`~racketopt.analysis.frame_study.live_sweep`
+        goes on from the points run). A failure keeps the first pass's views (False).
+        """
+        cached = self._sweep_cache
+        if cached is None or cached[2].exact or cached[0] is not frame_of(self.current) \
+                or cached[1] != self.current.params.v0:
+            return False
+        model, v0, sweep, runs = cached
+        try:
+            full, _ = live_sweep(model, strung_face(self.current), v0, start=sweep)
+        except COMPUTE_ERRORS:
+            return False
+        self._sweep_cache = (model, v0, full, runs)
+        self.current_views = self.views(self.current)
+        return True
 
     def views(self, cfg: Config) -> FrameViews:
         """Compute every view of a frame config at the chosen impact point."""
@@ -268,11 +298,13 @@ class FrameExplorerSession:
         spots = {name: ((length - x) * 100, value) for name, (x, value) in sweep.spots.items()}
         numbers = self._numbers(cfg, frame["spec"], spots, at)
         out = {k: v for k, v in frame.items() if k != "spec"}
+        every = max(1, runs.t.size // HISTORY_SAMPLES)
         return FrameViews(sweep.from_tip(m.positions), m.vibration, m.shock, m.e_apparent, spots,
                           float(sweep.from_tip(sweep.node)), float(sweep.from_tip(sweep.percussion_centre)),
-                          (length - from_butt) * 100, runs.t * 1e3, runs.outputs["handle_vibration"][0],
-                          runs.outputs["contact_force"][0], **out, numbers=numbers,
-                          compute_ms=(time.perf_counter() - t0) * 1e3)
+                          (length - from_butt) * 100, runs.t[::every] * 1e3,
+                          runs.outputs["handle_vibration"][0, ::every], runs.outputs["contact_force"][0, ::every],
+                          **out, numbers=numbers,
+                          compute_ms=(time.perf_counter() - t0) * 1e3, exact=sweep.exact)
 
     @staticmethod
     def _numbers(cfg: Config, spec: dict, spots: dict, at) -> dict:
