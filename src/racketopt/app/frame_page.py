@@ -157,7 +157,7 @@ class FramePage:
         """One measure along the face: the baseline (dashed), the current curve, its sweet spot, a reference line."""
         src = self.tab_sources[CURVES_TAB]
         ylabel = "initial shock at the hand [10³ m/s²]" if name == "shock" else LABELS[name].replace("^2", "²")
-        fig = figure(height=200, width=760, x_range=x_range, y_range=Range1d(), x_axis_label="impact point [cm from the tip]",
+        fig = figure(height=210, width=640, x_range=x_range, y_range=Range1d(), x_axis_label="impact point [cm from the tip]",
                      y_axis_label=ylabel, tools="tap,pan,wheel_zoom,reset", name=f"{name}_figure",
                      title={"vibration": "Handle vibration (RMS of the bending velocity at the hand)",
                             "shock": "Initial shock at the hand (peak rigid-body acceleration during contact)",
@@ -172,8 +172,12 @@ class FramePage:
         column_name, label = marks
         fig.vspan(x=column_name, source=src, line_color="#555555", line_dash="dashed", legend_label=label)
         fig.vspan(x="point", source=src, line_color="#1f77b4", line_dash="dotted", line_width=2)
+        # one row where the curve is not: above the V of vibration and shock, below the arch of e_A
+        fig.legend.location = "bottom_center" if name == "power" else "top_center"
+        fig.legend.orientation = "horizontal"
         fig.legend.label_text_font_size = "8pt"
-        fig.add_layout(fig.legend[0], "right")    # beside the plot: the curves run under any corner
+        fig.legend.background_fill_alpha = 0.7
+        fig.legend.padding = fig.legend.spacing = 2
         tap = fig.select_one(TapTool)
         tap.renderers = [points]
         self._steady.append((fig.y_range, (name,), (name,)))

@@ -17,6 +17,7 @@ ball speed runs only the impacts and a new impact point only its own.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -275,12 +276,14 @@ class FrameExplorerSession:
                 or cached[1] != self.current.params.v0:
             return False
         model, v0, sweep, runs = cached
+        t0 = time.perf_counter()
         try:
             full, _ = live_sweep(model, strung_face(self.current), v0, start=sweep)
         except COMPUTE_ERRORS:
             return False
         self._sweep_cache = (model, v0, full, runs)
-        self.current_views = self.views(self.current)
+        views = self.views(self.current)
+        self.current_views = dataclasses.replace(views, compute_ms=(time.perf_counter() - t0) * 1e3)
         return True
 
     def views(self, cfg: Config) -> FrameViews:
