@@ -98,3 +98,12 @@ def test_a_progressive_change_draws_the_first_pass_then_refines_to_the_full_swee
     reference = _spots_cm(frame_sweep(frame_config({**SMALL, "racket.string_tension_lb": 62})))
     assert {k: c for k, (c, _v) in session.current_views.spots.items()} == pytest.approx(reference, abs=1e-6)
     assert np.array_equal(session.current_views.handle_vibration, first.handle_vibration)
+    # the restrung frame's spec sheet, kept from 55 lb, is that of the frame built afresh at 62 lb
+    from racketopt.model.frame.model import build_frame, sheet_of
+
+    cfg = frame_config({**SMALL, "racket.string_tension_lb": 62})
+    fresh = build_frame(sheet_of(cfg), cfg.frame)
+    numbers = session.current_views.numbers
+    assert numbers["RA (simulated test)"][0] == pytest.approx(fresh.ra(), rel=1e-12)
+    assert numbers["first frequency, hand-held"][0] == pytest.approx(fresh.held_modes()[0][0], rel=1e-12)
+    assert numbers["node of mode 1 (free)"][0] == pytest.approx(fresh.node_from_tip() * 100, rel=1e-12)

@@ -39,3 +39,25 @@ def test_nodes_read_off_a_5_mm_grid_are_the_bisected_nodes_to_0_02_mm(frame_conf
     for mode in (1, 2, 3):
         grid = np.sort(crossings(x, model.modes.at(x)[:, 1 + mode]))
         assert np.abs(grid - np.sort(model.modes.nodes(mode))).max() < 2e-5
+
+
+def test_a_restrung_frame_is_the_frame_built_at_that_tension(frame_config):
+    import dataclasses
+
+    from racketopt.model.frame.model import build_frame, restrung, sheet_of
+    from racketopt.simulation.frame_runs import run_frame
+
+    cfg = frame_config({"model.frame.elements": 16, "model.frame.bending_modes": 4, "model.frame.window_ms": 20,
+                        "model.frame.samples": 100})
+    model = build_frame(sheet_of(cfg), cfg.frame)
+    model.impact_modes, model.modes                                    # noqa: B018 - built, to be carried over
+    again = restrung(model, 42.0)
+    fresh = build_frame(dataclasses.replace(sheet_of(cfg), tension_lb=42.0), cfg.frame)
+    assert again.bed == fresh.bed and again.bed != model.bed and again.sheet == fresh.sheet
+    assert again.modes is model.modes                                  # carried over, not solved again
+    assert np.array_equal(again.modes.omega, fresh.modes.omega)
+    assert np.array_equal(again.dynamics.stiffness, fresh.dynamics.stiffness)
+    assert again.ra() == fresh.ra()
+    xs = [0.55, 0.6]
+    a, b = run_frame(again, xs, 20.0), run_frame(fresh, xs, 20.0)
+    assert all(np.array_equal(a.outputs[k], b.outputs[k]) for k in a.outputs)

@@ -8,6 +8,7 @@ finds the same sweet spots from a quarter of the impacts (the explorer's).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -15,7 +16,7 @@ import numpy as np
 
 from ..config.racket import FRAME_AT_TIP, HEAD_ASPECT, IN
 from ..config.schema import Config
-from ..model.frame.model import FrameModel, build_frame, sheet_of
+from ..model.frame.model import FrameModel, build_frame, restrung, sheet_of
 from ..simulation.frame_runs import FrameRuns, run_frame
 from .frame_measures import MEASURES, ImpactMeasures, measures, refined_extremum, sweet_spots
 
@@ -27,13 +28,24 @@ LIVE_POINTS = 11
 LIVE_PASSES = 5
 
 
+#: The last frame built of each sheet at any tension and setup (:func:`_frame` strings it again).
+_UNSTRUNG: dict = {}
+
+
 @lru_cache(maxsize=32)
 def _frame(sheet, setup) -> FrameModel:
-    return build_frame(sheet, setup)
+    key = (dataclasses.replace(sheet, tension_lb=0.0), setup)
+    known = _UNSTRUNG.get(key)
+    model = restrung(known, sheet.tension_lb) if known is not None else build_frame(sheet, setup)
+    if len(_UNSTRUNG) >= 32:
+        _UNSTRUNG.clear()
+    _UNSTRUNG[key] = model
+    return model
 
 
 def frame_of(cfg: Config) -> FrameModel:
-    """The frame model of a ``model.kind: frame`` config (built once per sheet and setup)."""
+    """The frame model of a ``model.kind: frame`` config (built once per sheet and setup; a sheet that
+    differs from one built only in its tension is that frame strung again, :func:`restrung`)."""
     return _frame(sheet_of(cfg), cfg.frame)
 
 

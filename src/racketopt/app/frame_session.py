@@ -233,8 +233,9 @@ class FrameExplorerSession:
     # ------------------------------------------------------------------- views
 
     def _frame_views(self, model) -> dict:
-        """What depends on the frame alone (its modes and spec sheet), kept while only v0 or the point change."""
-        if self._frame_cache is not None and self._frame_cache[0] is model:
+        """What depends on the frame alone (its modes and spec sheet), kept while only v0, the point or the
+        tension change (a restrung frame keeps its modes, :func:`racketopt.model.frame.model.restrung`)."""
+        if self._frame_cache is not None and self._frame_cache[0] is model.modes:
             return self._frame_cache[1]
         length = model.sheet.length
         x = np.linspace(0.0, length, SHAPE_POINTS)
@@ -248,7 +249,7 @@ class FrameExplorerSession:
             shapes, nodes = model.held_mode_shapes(x, count)
             out.update(held_shapes=shapes, held_hz=model.held_modes()[0][:count],
                        held_nodes=[(length - n) * 100 for n in nodes])
-        self._frame_cache = (model, out)
+        self._frame_cache = (model.modes, out)
         return out
 
     def _sweep(self, cfg: Config, model, from_butt: float):

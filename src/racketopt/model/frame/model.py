@@ -9,6 +9,7 @@ parallel-axis theorem's exactly.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -242,8 +243,7 @@ def build_frame(sheet: FrameSheet, setup: FrameSetup, ball: BallLaw = BALL,
     ParameterError
         When the sheet needs a negative density, or its RA cannot be read by any frame.
     """
-    bed_linear = string_bed_stiffness(sheet.tension_lb, sheet.head_size_in2, sheet.mains, sheet.crosses)
-    bed = bed_of(bed_linear, cubic_for(sheet.head_size_in2, sheet.mains, sheet.crosses), sheet.head_size_in2)
+    bed = bed_of_sheet(sheet)
     masses = ((bed.mass, sheet.face_centre),) + tuple(sheet.lead)
     # the sheet describes the racket without the lead: fit the beam to it, then add the lead
     try:
@@ -258,3 +258,32 @@ def build_frame(sheet: FrameSheet, setup: FrameSetup, ball: BallLaw = BALL,
     if not (math.isfinite(scale) and scale > 0):
         raise ParameterError("ra", "no frame stiffness reproduces this sheet")
     return FrameModel(sheet, setup, with_scale(shape, scale), bed, ball)
+
+
+def bed_of_sheet(sheet: FrameSheet) -> Bed:
+    """The string bed of a sheet: its tension, head size and pattern."""
+    linear = string_bed_stiffness(sheet.tension_lb, sheet.head_size_in2, sheet.mains, sheet.crosses)
+    return bed_of(linear, cubic_for(sheet.head_size_in2, sheet.mains, sheet.crosses), sheet.head_size_in2)
+
+
+#: What a frame keeps when it is strung again: none of it depends on the tension.
+TENSION_FREE = ("point_masses", "beam", "frame_beam", "modes", "impact_modes")
+
+
+def restrung(model: FrameModel, tension_lb: float) -> FrameModel:
+    """``build_frame`` of the model's sheet at another tension [lb], without fitting and solving it again.
+
+    The tension sets the bed's spring and dashpot; the bed's mass is the strings' (by the head's
+    area, :func:`.ball.bed_mass`), so the fitted distributions, the beam, its free modes and its RA
+    do not depend on it: they are carried over (the same objects; the explorer's tension knob
+    spared the fit, two eigenproblems and the RA test), the bed and the impact equations are new.
+    """
+    sheet = dataclasses.replace(model.sheet, tension_lb=tension_lb)
+    bed = bed_of_sheet(sheet)
+    if bed.mass != model.bed.mass:                  # (never: but then the frame must be fitted again)
+        return build_frame(sheet, model.setup, model.ball)
+    new = FrameModel(sheet, model.setup, model.shape, bed, model.ball)
+    for name in TENSION_FREE:
+        if name in model.__dict__:
+            new.__dict__[name] = model.__dict__[name]
+    return new
