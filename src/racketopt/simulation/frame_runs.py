@@ -69,12 +69,7 @@ def _options(model: FrameModel) -> dict:
 
 @lru_cache(maxsize=32)
 def _runner(model: FrameModel, samples: int, threads: int, chunk: int = CHUNK) -> ca.Function:
-    """``f(phi[n x chunk], v0[1 x chunk]) -> states`` over the first ``samples`` intervals of the grid.
-
-    A call integrates ``chunk`` points however many are asked for (the rest padded), so a run of
-    fewer points than :data:`CHUNK` gets a runner of its own size (the explorer's single impacts and
-    short sweeps: one point cost the 81 of a full chunk).
-    """
+    """``f(phi[n x chunk], v0[1 x chunk]) -> states`` over the first ``samples`` intervals of the grid."""
     dyn = model.dynamics
     ode, _ = dyn.functions()
     y = ca.SX.sym("y", dyn.n_states)
@@ -89,7 +84,11 @@ def _runner(model: FrameModel, samples: int, threads: int, chunk: int = CHUNK) -
 
 
 def _integrate(model: FrameModel, phi: np.ndarray, v0: float, samples: int, threads: int) -> np.ndarray:
-    """States ``(points, states, samples + 1)`` by CVODES, the points in chunks."""
+    """States ``(points, states, samples + 1)`` by CVODES, the points in chunks of at most :data:`CHUNK`.
+
+    Fewer points than a chunk are mapped as they are (one impact integrates once, not
+    :data:`CHUNK` times); a last, shorter chunk of many is padded with copies of its last point.
+    """
     size = min(CHUNK, phi.shape[1])
     runner = _runner(model, samples, max(1, int(threads)), size)
     ns = model.dynamics.n_states
