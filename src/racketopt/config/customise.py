@@ -41,6 +41,8 @@ TENSION = "string_tension_lb"
 #: Default practical resolution of a lead recipe [g] and of the tension [lb].
 LEAD_RESOLUTION_G = 0.5
 TENSION_RESOLUTION_LB = 0.5
+#: Most lead [g] at one position a config may allow (a design's bound, ``racket.lead_g``, match's ``--max-g``).
+MAX_LEAD_G = 100.0
 
 
 @dataclass(frozen=True)

@@ -17,16 +17,13 @@ from __future__ import annotations
 
 from typing import Any
 
-from .customise import LEAD_PREFIX, TENSION, extreme_lead, lead_positions
+from .customise import LEAD_PREFIX, MAX_LEAD_G, TENSION, extreme_lead, lead_positions
 from .design import RecipeSettings, Variable
 from .params import Params
 from .racket import Racket
 from .spec_quantities import SPEC_QUANTITIES
 from .unit_slips import TENSION_RANGE_LB
 from .yamltree import Tree, number, section
-
-#: Most lead [g] at one position a config may allow.
-MAX_LEAD_G = 100.0
 
 
 def _pair(tree: Tree, key: str, value: Any, lo: float, hi: float,

@@ -379,6 +379,9 @@ class Racket:
         Where the numbers come from (free text, e.g. a spec-sheet page).
     lead_positions_cm : tuple
         The config's own lead positions ``(name, cm from the butt)`` beside the standard ones.
+    lead_g : tuple
+        Lead tape on the racket ``(position name, g)`` (``racket.lead_g``; the frame model's),
+        added to the racket of the spec sheet.
     """
 
     geometry: RacketGeometry
@@ -390,6 +393,7 @@ class Racket:
     ball_stiffness: float = BALL_STIFFNESS
     source: str = ""
     lead_positions_cm: tuple[tuple[str, float], ...] = ()
+    lead_g: tuple[tuple[str, float], ...] = ()
 
     def face_centre_p(self) -> float:
         """The impact point p [m] at the centre of the strings."""

@@ -8,10 +8,11 @@ parameters it determines (m1, m2, m3, I, k1, k2, k3) may then not also be given 
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 from typing import Any
 
 from ..errors import ParameterError, shown
-from .customise import STANDARD_POSITIONS
+from .customise import MAX_LEAD_G, STANDARD_POSITIONS, lead_positions
 from .params import Params
 from .racket import (BALL_STIFFNESS, DETERMINED, IN, POINT, TIP_ENDS, Racket, SpecSheet, check_geometry,
                      default_geometry, frequency_from_ra, params_from_spec)
@@ -20,7 +21,7 @@ from .unit_slips import TENSION_RANGE_LB, slip_hint
 from .yamltree import Tree, choice, number, section
 
 RACKET_KEYS = ("length_cm", "tip_end", "g_from_butt_cm", "grip_from_butt_cm", "hand_from_butt_cm", "head_size_in2",
-               "pattern", "string_tension_lb", "ball_stiffness", "spec", "source", "lead_positions_cm")
+               "pattern", "string_tension_lb", "ball_stiffness", "spec", "source", "lead_positions_cm", "lead_g")
 SPEC_KEYS = ("mass_g", "balance_cm", "points_head_light", "swingweight_kgcm2", "frequency_hz", "ra")
 _PATTERN = re.compile(r"^\s*(\d+)\s*[x×X]\s*(\d+)\s*$")
 _POSITION_NAME = re.compile(r"^[a-z0-9_]{1,40}$")
@@ -64,6 +65,25 @@ def _lead_positions(tree: Tree, r: dict, length: float) -> tuple[tuple[str, floa
                              "would replace the standard place; give your own position another name")
         out.append((name, number(tree, f"{key}.{name}", cm, minimum=0, maximum=length * 100,
                                  limit=f"on the frame, 0 to its length {length * 100:g} cm from the butt")))
+    return tuple(out)
+
+
+def _lead_on(tree: Tree, r: dict, racket: Racket) -> tuple[tuple[str, float], ...]:
+    """``racket.lead_g``: grams of lead at named positions (the vocabulary of ``design.variables.lead_g``)."""
+    key = "racket.lead_g"
+    value = r.get("lead_g")
+    if value is None:
+        return ()
+    if not isinstance(value, dict) or not value:
+        raise tree.error(key, "give grams at named positions, e.g. {12_oclock: 2.0, handle: 3.5}")
+    positions = lead_positions(racket)
+    out = []
+    for name, grams in value.items():
+        if name not in positions:
+            raise tree.error(f"{key}.{name}", f"unknown lead position (known: {', '.join(positions)}; add your own "
+                             "under racket.lead_positions_cm)")
+        out.append((name, number(tree, f"{key}.{name}", grams, minimum=0, maximum=MAX_LEAD_G,
+                                 limit=f"0 to the most lead at one position, {MAX_LEAD_G:g} g")))
     return tuple(out)
 
 
@@ -150,4 +170,6 @@ def parse_racket(tree: Tree, spec: ModelSpec, params: Params, given: set[str]) -
                 else ""
             raise tree.error(f"racket.spec.{exc.name}", str(exc).partition(": ")[2] + hint) from None
     positions = _lead_positions(tree, r, length)
-    return Racket(geometry, head, pattern[0], pattern[1], tension, sheet, ball, source, positions), params
+    racket = Racket(geometry, head, pattern[0], pattern[1], tension, sheet, ball, source, positions)
+    lead = _lead_on(tree, r, racket)
+    return (replace(racket, lead_g=lead) if lead else racket), params

@@ -456,6 +456,9 @@ def _parse(tree: Tree, name: str | None) -> Config:
     model = tree.data.get("model") or {}
     kind = parse_kind(tree, model, racket is not None and racket.spec is not None)
     frame = parse_frame(tree, model, kind)
+    if kind != "frame" and racket is not None and racket.lead_g:
+        raise tree.error("racket.lead_g", "is lead on the frame model (model.kind: frame); on the lumped model lead "
+                         "is a design variable (design.variables.lead_g) or the recipe of `racketopt match`")
     settings, p = _parse_simulation(tree, params)
     sweep = _parse_sweep(tree, params, settings)
     if kind == "frame":

@@ -15,6 +15,7 @@ from functools import cached_property
 
 import numpy as np
 
+from ...config.customise import lead_positions
 from ...config.frame_section import FrameSetup
 from ...config.racket import face_centre_from_tip, string_bed_stiffness
 from ...errors import ParameterError
@@ -69,12 +70,14 @@ class FrameSheet:
 
 
 def sheet_of(cfg) -> FrameSheet:
-    """The frame sheet of a config with a racket spec sheet."""
+    """The frame sheet of a config with a racket spec sheet, its ``racket.lead_g`` as point masses."""
     r = cfg.racket
     s = r.spec
+    places = lead_positions(r)
+    lead = tuple((grams / 1e3, places[name].from_butt) for name, grams in r.lead_g if grams > 0)
     return FrameSheet(r.geometry.length, s.mass_g / 1e3, s.balance_cm / 100, s.swingweight_kgcm2 / 1e4,
                       None if s.ra is not None else s.frequency_hz, s.ra, s.tension_lb, s.head_size_in2, s.mains,
-                      s.crosses)
+                      s.crosses, lead)
 
 
 def stiffness_scale_for_ra(shape: FrameShape, ra: float, elements: int, point_masses=(),
