@@ -52,3 +52,49 @@ def test_gradient_is_the_finite_difference(space):
         up = np.array(f(step)[0])
         down = np.array(f(step - 2 * np.eye(3)[k] * h)[0])
         assert np.allclose(((up - down) / (2 * h)).ravel(), jac[:, k], rtol=2e-2, atol=1e-6 * np.abs(value).max())
+
+
+TIP = 0.6858 - 0.01                                   # 12 o'clock [m from the butt]
+
+
+@pytest.fixture(scope="module")
+def lead_space(frame_config):
+    cfg = frame_config({"model.frame.elements": 20,
+                        "design": {"objective": {"name": "worst_vibration", "zone_from_tip_cm": [15, 19], "points": 2},
+                                   "variables": {"lead_g": {"12_oclock": [0, 10], "throat": [0, 10]}}}})
+    return FrameSpace(frame_of(cfg), cfg.frame_design)
+
+
+def test_lead_variables_add_by_the_parallel_axis_theorem(lead_space):
+    values = {"lead_g.12_oclock": 3.0, "lead_g.throat": 4.0}
+    closed = {k: float(v) for k, v in lead_space.rigid_numbers(values).items()}
+    throat = lead_space.lead_at["lead_g.throat"]
+    assert lead_space.lead_at["lead_g.12_oclock"] == pytest.approx(TIP)
+    mass = 0.318 + 0.007
+    assert closed["mass"] == pytest.approx(mass, rel=1e-12)
+    assert closed["balance"] == pytest.approx((0.318 * 0.3299 + 0.003 * TIP + 0.004 * throat) / mass, rel=1e-12)
+    assert closed["swingweight"] == pytest.approx(0.0320 + 0.003 * (TIP - 0.1) ** 2 + 0.004 * (throat - 0.1) ** 2,
+                                                  rel=1e-10)
+    beam = lead_space.model_at(values).mass_properties()        # the lead on the beam, assembled again
+    for key in ("mass", "balance", "swingweight"):
+        assert closed[key] == pytest.approx(beam[key], rel=1e-12)
+
+
+def test_reduced_mass_with_lead_is_the_frames_and_gradient_is_the_finite_difference(lead_space):
+    """The lead's reduced mass matrix is Phi^T (M + m N^T N) Phi of the leaded beam; the vibration's
+    derivative in the grams is CVODES' exact one (central differences of the integrals)."""
+    values = {"lead_g.12_oclock": 5.0, "lead_g.throat": 2.0}
+    m_r = np.array(lead_space.reduced(values)[0])
+    phi = lead_space.modes.shapes
+    leaded = lead_space.model_at(values).frame_beam
+    assert np.allclose(m_r, phi.T @ leaded.mass @ phi, rtol=0, atol=1e-12 * np.abs(m_r).max())
+    z = ca.MX.sym("z", 2)
+    q = lead_space.vibration_integrals(z, 25.0)
+    f = ca.Function("f", [z], [q, ca.jacobian(q, z)])
+    z0 = np.array([5.0, 2.0])
+    value, jac = (np.array(v) for v in f(z0))
+    assert np.abs(jac).max() > 1e-3 * np.abs(value).max()       # the lead does move the vibration
+    for k in range(2):
+        h = np.eye(2)[k] * 0.5
+        fd = (np.array(f(z0 + h)[0]) - np.array(f(z0 - h)[0])).ravel() / 1.0
+        assert np.allclose(fd, jac[:, k], rtol=2e-2, atol=1e-6 * np.abs(value).max())

@@ -40,11 +40,11 @@ def solve_frame_command(cfg, args, out_dir, failed) -> int:
     if args.report:
         raise BadInput(f"{cfg.source}: --report: the sensitivity report does not take the frame model yet")
     space = check_design(cfg)                      # bad bounds refused before any work
-    out = out_dir(args, cfg.name, files=("result.json", "curves.csv", "sweet_spot.png"))
+    out = out_dir(args, cfg.name, files=("result.json", "curves.csv", "sweet_spot.png", "recipe.md", "customised.yaml"))
     with run_lock(out):
         record = write_frame_solve(cfg, solve_frame(cfg, space), out)
     print("\n".join(frame_solve_lines(record)))
-    print(f"wrote {out}/result.json, curves.csv, sweet_spot.png")
+    print(f"wrote {out}/{', '.join(record['written'])}")
     if record["status"] == "failed":
         return failed(f"solve failed: IPOPT {record['ipopt_status']}, or a constraint does not hold as written")
     return EXIT_OK

@@ -5,6 +5,9 @@ frame's geometry spelled out (G, grip mass, hand, tip end), without the spec she
 have come from: the spec sheet described the frame before the lead was added. Everything
 else of the config (model variant, simulation, sweep, design problem) is kept, so that
 every command accepts the derived file as it accepted the original.
+
+A frame config (``model.kind: frame``) keeps its spec sheet: its lead is a key of its own,
+``racket.lead_g``, added to the racket of the sheet (:func:`with_lead`).
 """
 
 from __future__ import annotations
@@ -14,6 +17,14 @@ import copy
 import yaml
 
 from .params import Params
+
+
+def _renamed(cfg, name: str, description: str) -> dict:
+    """A copy of ``cfg``'s plain data under a new name and description."""
+    raw = copy.deepcopy(cfg.raw)
+    raw["name"] = name
+    raw["description"] = description
+    return raw
 
 
 def derived_config(cfg, params: Params, tension_lb: float | None, name: str, description: str) -> dict:
@@ -30,9 +41,7 @@ def derived_config(cfg, params: Params, tension_lb: float | None, name: str, des
     name, description : str
         Of the new config.
     """
-    raw = copy.deepcopy(cfg.raw)
-    raw["name"] = name
-    raw["description"] = description
+    raw = _renamed(cfg, name, description)
     model = raw.setdefault("model", {})
     model["params"] = {k: float(v) for k, v in params.as_dict().items()}
     racket = raw["racket"] = racket_section(cfg)
@@ -53,6 +62,33 @@ def racket_section(cfg) -> dict:
     racket.update({"length_cm": g.length * 100, "tip_end": g.tip_end, "g_from_butt_cm": g.g_from_butt * 100,
                    "grip_from_butt_cm": g.grip_from_butt * 100, "hand_from_butt_cm": g.hand_from_butt * 100})
     return racket
+
+
+def with_lead(cfg, grams: dict, tension_lb: float | None, name: str, description: str) -> dict:
+    """The plain data of a frame config with lead added to its ``racket.lead_g`` (grams summed per position).
+
+    Parameters
+    ----------
+    cfg : Config
+        A frame config.
+    grams : dict
+        Position name -> lead to add [g] (0 adds nothing).
+    tension_lb : float or None
+        The stringing tension [lb] (None: keep the config's).
+    name, description : str
+        Of the new config.
+    """
+    raw = _renamed(cfg, name, description)
+    racket = raw.setdefault("racket", {})
+    lead = {k: float(v) for k, v in dict(cfg.racket.lead_g).items()}
+    for where, g in grams.items():
+        if g > 0:
+            lead[where] = lead.get(where, 0.0) + float(g)
+    if lead:
+        racket["lead_g"] = lead
+    if tension_lb is not None:
+        racket["string_tension_lb"] = float(tension_lb)
+    return raw
 
 
 def config_text(data: dict, header: list[str]) -> str:

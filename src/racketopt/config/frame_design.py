@@ -8,21 +8,30 @@
         stiffness_throat: [0.7, 1.5]  # EI of a region relative to the fitted frame's
         mass_ends: [-0.5, 1.0]        # the density's bend toward the ends (P2 coefficient)
         string_tension_lb: [40, 65]
+        lead_g: {12_oclock: [0, 10]}  # grams of lead at named positions (racket.lead_positions_cm adds own)
       constraints:                    # each [lower, upper] in bench units
         swingweight_kgcm2: [315, 325]
         balance_cm: [32.5, 33.5]
+        mass_g: [318, 326]
+        lead_total_g: [0, 8]
+      recipe: {resolution_g: 0.5, tension_resolution_lb: 0.5}   # the bench's steps of a lead recipe
       solver: {max_iter: 80}
 
 The objective is the worst handle vibration (docs/frame.md, section 4) over ``points``
 impact points spread evenly over the zone; the mass stays the sheet's (the density's
-redistributions keep it).
+redistributions keep it) unless lead is a variable. Lead is added to the racket as configured
+(``racket.lead_g`` included), so its baseline is 0 g.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
+from .customise import LEAD_PREFIX, MAX_LEAD_G, lead_positions
+from .customise_section import parse_recipe
+from .design import RecipeSettings
+from .racket import Racket
 from .unit_slips import TENSION_RANGE_LB
 from .yamltree import Tree, number, section
 
@@ -34,9 +43,11 @@ FRAME_VARIABLES = {
     "mass_tilt": ("the line density's tilt toward the tip (Legendre P1 coefficient, in mean densities)", "-"),
     "mass_ends": ("the line density's bend toward both ends (Legendre P2 coefficient, in mean densities)", "-"),
     "string_tension_lb": ("stringing tension", "lb"),
+    "lead_g": ("lead tape at a named position (lead_g.<position>), added to the racket as configured", "g"),
 }
 #: Frame design constraints: name -> unit.
-FRAME_CONSTRAINTS = {"swingweight_kgcm2": "kg cm^2", "balance_cm": "cm from the butt", "ra": "-"}
+FRAME_CONSTRAINTS = {"swingweight_kgcm2": "kg cm^2", "balance_cm": "cm from the butt", "ra": "-", "mass_g": "g",
+                     "lead_total_g": "g"}
 FRAME_OBJECTIVES = ("worst_vibration",)
 
 
@@ -51,13 +62,17 @@ class FrameDesign:
     points : int
         Impact points over the zone.
     variables : dict
-        Name -> (lower, upper).
+        Name -> (lower, upper); lead as ``lead_g.<position>`` [g].
     constraints : dict
         Name -> (lower, upper).
     max_iter : int
         IPOPT's iteration limit.
     tol : float
         IPOPT's tolerance.
+    lead_at : dict
+        ``lead_g.<position>`` -> where it sits [m from the butt].
+    recipe : RecipeSettings
+        The bench's resolution of a lead recipe [g] and of the tension [lb].
     """
 
     zone_from_tip_cm: tuple[float, float]
@@ -66,6 +81,13 @@ class FrameDesign:
     constraints: dict
     max_iter: int = 80
     tol: float = 1e-6
+    lead_at: dict = field(default_factory=dict)
+    recipe: RecipeSettings = field(default_factory=RecipeSettings)
+
+    @property
+    def lead_names(self) -> tuple[str, ...]:
+        """The lead variables (``lead_g.<position>``), in the variables' order."""
+        return tuple(n for n in self.variables if n.startswith(LEAD_PREFIX))
 
 
 def _pair(tree: Tree, key: str, value: Any, lo=None, hi=None) -> tuple[float, float]:
@@ -77,9 +99,26 @@ def _pair(tree: Tree, key: str, value: Any, lo=None, hi=None) -> tuple[float, fl
     return float(a), float(b)
 
 
-def parse_frame_design(tree: Tree, length_cm: float) -> FrameDesign | None:
+def _lead_variables(tree: Tree, raw: Any, racket: Racket) -> tuple[dict, dict]:
+    """``design.variables.lead_g``: bounds [g] and places [m from the butt] by ``lead_g.<position>``."""
+    key = "design.variables.lead_g"
+    if not isinstance(raw, dict) or not raw:
+        raise tree.error(key, "give positions with bounds in grams, e.g. {12_oclock: [0, 4], handle: [0, 6]}")
+    positions = lead_positions(racket)
+    bounds, at = {}, {}
+    for name, value in raw.items():
+        if name not in positions:
+            raise tree.error(f"{key}.{name}", f"unknown lead position (known: {', '.join(positions)}; add your own "
+                             "under racket.lead_positions_cm)")
+        bounds[LEAD_PREFIX + name] = _pair(tree, f"{key}.{name}", value, 0.0, MAX_LEAD_G)
+        at[LEAD_PREFIX + name] = positions[name].from_butt
+    return bounds, at
+
+
+def parse_frame_design(tree: Tree, racket: Racket) -> FrameDesign | None:
     """The ``design`` section of a frame config (None without one)."""
-    d = section(tree, tree.data, "design", ("objective", "variables", "constraints", "solver"))
+    length_cm = racket.geometry.length * 100
+    d = section(tree, tree.data, "design", ("objective", "variables", "constraints", "solver", "recipe"))
     if not d:
         return None
     o = section(tree, d, "design.objective", ("name", "zone_from_tip_cm", "points"), required=True)
@@ -93,11 +132,21 @@ def parse_frame_design(tree: Tree, length_cm: float) -> FrameDesign | None:
     if not v:
         raise tree.error("design.variables", f"give at least one of {', '.join(FRAME_VARIABLES)}")
     limits = {"string_tension_lb": TENSION_RANGE_LB, "mass_tilt": (-2.0, 2.0), "mass_ends": (-2.0, 2.0)}
-    variables = {k: _pair(tree, f"design.variables.{k}", val, *limits.get(k, (0.1, 10.0))) for k, val in v.items()}
+    variables, lead_at = {}, {}
+    for k, val in v.items():
+        if k == "lead_g":
+            bounds, lead_at = _lead_variables(tree, val, racket)
+            variables.update(bounds)
+        else:
+            variables[k] = _pair(tree, f"design.variables.{k}", val, *limits.get(k, (0.1, 10.0)))
     c = section(tree, d, "design.constraints", tuple(FRAME_CONSTRAINTS))
     constraints = {k: _pair(tree, f"design.constraints.{k}", val, 0.0, 1e4) for k, val in c.items()}
+    if "lead_total_g" in constraints and not lead_at:
+        raise tree.error("design.constraints.lead_total_g", "needs lead among the design variables "
+                         "(design.variables.lead_g)")
     s = section(tree, d, "design.solver", ("max_iter", "tol"))
     return FrameDesign(zone, points, variables, constraints,
                        int(number(tree, "design.solver.max_iter", s.get("max_iter", 80), integer=True, minimum=1,
                                   maximum=3000)),
-                       number(tree, "design.solver.tol", s.get("tol", 1e-6), minimum=1e-12, maximum=1e-1))
+                       number(tree, "design.solver.tol", s.get("tol", 1e-6), minimum=1e-12, maximum=1e-1),
+                       lead_at, parse_recipe(tree, d))

@@ -462,7 +462,7 @@ def _parse(tree: Tree, name: str | None) -> Config:
     settings, p = _parse_simulation(tree, params)
     sweep = _parse_sweep(tree, params, settings)
     if kind == "frame":
-        frame_design, design = parse_frame_design(tree, racket.geometry.length * 100), None
+        frame_design, design = parse_frame_design(tree, racket), None
     else:
         frame_design, design = None, _parse_design(tree, spec, params, racket)
     report = _parse_report(tree, params, design)

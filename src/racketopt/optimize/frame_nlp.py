@@ -1,7 +1,8 @@
 """The frame's design NLP: the worst handle vibration over a hitting zone, CVODES inside IPOPT.
 
-The design changes the frame's stiffness by region, its mass distribution (at the same mass)
-and the string tension. Its equations are written on a fixed reduced basis, the baseline
+The design changes the frame's stiffness by region, its mass distribution (at the same mass),
+the string tension and lead tape at named positions (point masses: ``m N(x)^T N(x)``, linear
+in the grams). Its equations are written on a fixed reduced basis, the baseline
 frame's free modes (two rigid motions and :data:`BASIS_MODES` bending modes): the mass and
 stiffness matrices are linear in the design variables (EI region by region, the density's
 Legendre coefficients), so their reduced forms ``Phi^T M(z) Phi`` and ``Phi^T K(z) Phi`` are
@@ -54,12 +55,14 @@ def smooth_plus(x, width: float):
 
 @dataclass(frozen=True)
 class FrameDesignPoint:
-    """One design: region factors, density coefficients (c1, c2) and tension [lb]."""
+    """One design: region factors, density coefficients (c1, c2), tension [lb] and added lead
+    ``((kg, m from the butt), ...)``."""
 
     factors: tuple[float, float, float]
     tilt: float
     ends: float
     tension_lb: float
+    lead: tuple[tuple[float, float], ...] = ()
 
 
 class FrameSpace:
@@ -105,6 +108,12 @@ class FrameSpace:
         # rigid-body moments of each density part and of the lead (about the butt)
         self.moments = [mass_moments(assemble(nodes, density_of(k), zero)) for k in range(3)]
         self.lead_moments = (sum(m for m, _ in lead), sum(m * x for m, x in lead), sum(m * x * x for m, x in lead))
+        # the lead variables: where each sits, and its reduced mass matrix per kg (Phi^T N^T N Phi)
+        self.lead_at = {n: design.lead_at[n] for n in design.lead_names}
+        self.m_lead_per_kg = {}
+        for n, x in self.lead_at.items():
+            row = base.frame_beam.shape_row(x) @ phi
+            self.m_lead_per_kg[n] = np.outer(row, row)
 
     # ------------------------------------------------------------------ design <-> vector
 
@@ -115,8 +124,13 @@ class FrameSpace:
         for i, n in enumerate(REGION_NAMES):
             if n in values:
                 f[i] = float(values[n])
+        lead = tuple((float(values[n]) / 1e3, x) for n, x in self.lead_at.items() if n in values and values[n] > 0)
         return FrameDesignPoint(tuple(f), float(values.get("mass_tilt", b.tilt)), float(values.get("mass_ends", b.ends)),
-                                float(values.get("string_tension_lb", b.tension_lb)))
+                                float(values.get("string_tension_lb", b.tension_lb)), lead)
+
+    def added_lead(self, values: dict) -> list:
+        """``[(kg, m from the butt)]`` of the lead variables in ``values`` (numbers, arrays or expressions)."""
+        return [(values[n] / 1e3, x) for n, x in self.lead_at.items() if n in values]
 
     def values_of(self, z) -> dict:
         """``{name: expression}`` of a vector (the variables in :attr:`names` order)."""
@@ -131,6 +145,8 @@ class FrameSpace:
         m = sum(ck * mk[0] for ck, mk in zip(c, self.moments)) + self.lead_moments[0]
         s = sum(ck * mk[1] for ck, mk in zip(c, self.moments)) + self.lead_moments[1]
         j = sum(ck * mk[2] for ck, mk in zip(c, self.moments)) + self.lead_moments[2]
+        for kg, x in self.added_lead(values):          # the parallel-axis theorem's point masses
+            m, s, j = m + kg, s + kg * x, j + kg * x * x
         bed = self.base.bed.mass                     # the strings' effective mass: the tension does not change it
         xb = self.base.sheet.face_centre
         m, s, j = m + bed, s + bed * xb, j + bed * xb * xb
@@ -152,6 +168,9 @@ class FrameSpace:
         c = (1.0, values.get("mass_tilt", b.tilt), values.get("mass_ends", b.ends))
         f = [values.get(n, b.factors[i]) for i, n in enumerate(REGION_NAMES)]
         m_r = sum(ck * ca.DM(mk) for ck, mk in zip(c, self.m_parts)) + ca.DM(self.m_lead)
+        for n in self.lead_at:
+            if n in values:
+                m_r = m_r + values[n] / 1e3 * ca.DM(self.m_lead_per_kg[n])
         k_r = sum(fk * ca.DM(kk) for fk, kk in zip(f, self.k_parts)) + ca.DM(self.k_hand)
         tension = values.get("string_tension_lb", b.tension_lb)
         k_bed = tension * self.bed_per_lb
@@ -250,9 +269,16 @@ class FrameSpace:
         shape = self.base.shape
         new_shape = FrameShape(shape.length, (1.0, p.tilt, p.ends), shape.frame_mass, shape.stiffness_scale, p.factors,
                                shape.region_ends)
-        rigid = {k: float(v) for k, v in self.rigid_numbers(values).items()}
-        sheet = replace(self.base.sheet, balance=rigid["balance"], swingweight=rigid["swingweight"],
-                        tension_lb=p.tension_lb)
+        # the sheet describes the racket without its lead (as a config's does): the design's
+        # rigid numbers without the lead variables, the configured lead taken off too
+        bare = {k: float(v) for k, v in self.rigid_numbers({n: v for n, v in values.items()
+                                                             if n not in self.lead_at}).items()}
+        lead = tuple(self.base.sheet.lead)
+        mass = bare["mass"] - sum(m for m, _ in lead)
+        balance = (bare["mass"] * bare["balance"] - sum(m * x for m, x in lead)) / mass
+        swing = bare["swingweight"] - sum(m * (x - SWING_AXIS) ** 2 for m, x in lead)
+        sheet = replace(self.base.sheet, mass=mass, balance=balance, swingweight=swing, tension_lb=p.tension_lb,
+                        lead=lead + p.lead)
         s = self.base.sheet
         bed = bed_of(string_bed_stiffness(p.tension_lb, s.head_size_in2, s.mains, s.crosses), self.base.bed.cubic,
                      s.head_size_in2)

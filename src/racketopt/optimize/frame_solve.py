@@ -4,7 +4,9 @@ IPOPT (limited-memory Hessian: the gradients are CVODES' exact forward sensitivi
 derivatives would double the cost) on the NLP of :mod:`.frame_nlp`, the variables scaled to
 [0, 1] over their bounds. The optimum is then rebuilt as a frame with its own modes and
 simulated at the zone's points by the same runs as ``sweep``: the verified worst vibration is
-the result, the NLP's value beside it (their gap is the reduced basis' error).
+the result, the NLP's value beside it (their gap is the reduced basis' error). With lead among
+the variables the optimum is also put on the bench's steps and verified again
+(:mod:`.frame_recipe`).
 """
 
 from __future__ import annotations
@@ -17,12 +19,14 @@ import numpy as np
 
 from ..analysis.frame_measures import measures
 from ..analysis.frame_study import frame_of
+from ..config.customise import lead_positions
 from ..config.schema import Config
 from ..errors import BadInput
 from ..model.frame.model import FrameModel
 from ..simulation.frame_runs import run_frame
 from ..simulation.numeric import native_call
 from .frame_nlp import FrameSpace
+from .frame_recipe import FrameRecipe, bench_constraints, make_frame_recipe
 
 #: How far inside a written bound the NLP aims, relative to the bound: the verification checks the
 #: bound as written, and IPOPT's own tolerance would land an active bound on either side of it.
@@ -55,6 +59,8 @@ class FrameSolveResult:
         The optimum as a frame (its own modes).
     zone : ndarray
         The zone's points [m from the butt].
+    recipe : FrameRecipe or None
+        The optimum on the bench's steps, verified again (with lead among the variables).
     """
 
     status: str
@@ -70,12 +76,14 @@ class FrameSolveResult:
     constraints: dict
     model: FrameModel
     zone: np.ndarray
+    recipe: FrameRecipe | None = None
 
 
 def _bench_numbers(model: FrameModel) -> dict:
-    """Swingweight [kg cm²], balance [cm] and RA of a frame."""
+    """Swingweight [kg cm²], balance [cm], mass [g] and RA of a frame."""
     p = model.mass_properties()
-    return {"swingweight_kgcm2": p["swingweight"] * 1e4, "balance_cm": p["balance"] * 100, "ra": model.ra()}
+    return {"swingweight_kgcm2": p["swingweight"] * 1e4, "balance_cm": p["balance"] * 100, "mass_g": p["mass"] * 1e3,
+            "ra": model.ra()}
 
 
 def check_baseline(space: FrameSpace) -> dict:
@@ -83,7 +91,7 @@ def check_baseline(space: FrameSpace) -> dict:
     base = space.point({})
     values = {"stiffness_handle": base.factors[0], "stiffness_throat": base.factors[1],
               "stiffness_head": base.factors[2], "mass_tilt": base.tilt, "mass_ends": base.ends,
-              "string_tension_lb": base.tension_lb}
+              "string_tension_lb": base.tension_lb, **{n: 0.0 for n in space.lead_at}}
     for name, (lo, hi) in space.design.variables.items():
         if not lo <= values[name] <= hi:
             raise BadInput(f"design.variables.{name}: the baseline's {values[name]:.4g} lies outside "
@@ -118,8 +126,7 @@ def solve_frame(cfg: Config, space: FrameSpace | None = None) -> FrameSolveResul
     t = ca.MX.sym("t")
     values = space.values_of(z)
     g, glo, ghi = [t - q.T / q0], [np.zeros(q.shape[1])], [np.full(q.shape[1], np.inf)]
-    rigid = space.rigid_numbers(values)
-    bench = {"swingweight_kgcm2": rigid["swingweight"] * 1e4, "balance_cm": rigid["balance"] * 100}
+    bench = bench_constraints(space, values)
     for name, (a, b) in design.constraints.items():
         expr = space.ra(values) if name == "ra" else bench[name]
         g.append(expr)
@@ -148,11 +155,16 @@ def solve_frame(cfg: Config, space: FrameSpace | None = None) -> FrameSolveResul
     xs = space.zone()
     verified = measures(run_frame(model, xs, v0)).vibration
     before = measures(run_frame(base, xs, v0)).vibration
-    numbers = _bench_numbers(model)
+    numbers = {**_bench_numbers(model), "lead_total_g": sum(optimum[n] for n in space.lead_at)}
     constraints = {name: (numbers[name], a, b, bool(a <= numbers[name] <= b))
                    for name, (a, b) in design.constraints.items()}
     worst_nlp = float(np.sqrt(float(res["f"]) * q0 / base.setup.window))
     solved = ipopt_status in SOLVED and all(c[3] for c in constraints.values())
     status = ("optimal" if ipopt_status == "Solve_Succeeded" else "acceptable") if solved else "failed"
+    recipe = None
+    if space.lead_at:
+        labels = {name: where.label for name, where in lead_positions(cfg.racket).items()}
+        recipe = make_frame_recipe(space, optimum, labels, v0, _bench_numbers)
     return FrameSolveResult(status, ipopt_status, int(stats.get("iter_count", 0)), seconds, space.names, baseline,
-                            optimum, worst_nlp, float(np.max(verified)), float(np.max(before)), constraints, model, xs)
+                            optimum, worst_nlp, float(np.max(verified)), float(np.max(before)), constraints, model, xs,
+                            recipe)

@@ -13,7 +13,6 @@ its numbers are those of what the customiser will actually build.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from ..analysis.hits import hit_rule
@@ -24,7 +23,7 @@ from ..config.customise import LEAD_PREFIX, TENSION, lead_positions, params_of_d
 from ..config.params import Params
 from ..config.schema import Config
 from ..errors import IntegrationError
-from .rounding import nearest_on_grid
+from .rounding import nearest_on_grid, round_each
 from .verification import Verified, verify
 
 
@@ -82,14 +81,6 @@ class Recipe:
                 "units": {"grams": "g", "lb": "lb"}}
 
 
-def _round_to(x: float, step: float, lower: float, upper: float) -> float:
-    """``x`` to the nearest multiple of ``step`` inside [lower, upper] (at a bound if none is)."""
-    lo, hi = math.ceil(lower / step - 1e-9) * step, math.floor(upper / step + 1e-9) * step
-    if lo > hi:
-        return min(max(x, lower), upper)
-    return float(min(max(round(x / step) * step, lo), hi))
-
-
 def rounded_values(cfg: Config, values: dict) -> dict:
     """The design-variable values on the bench's steps (see the module docstring)."""
     d = cfg.design
@@ -99,22 +90,7 @@ def rounded_values(cfg: Config, values: dict) -> dict:
     found = nearest_on_grid(cfg, values, steps)
     if found is not None:
         return found
-    out = dict(values)
-    bounds = {v.name: v for v in d.variables}
-    for name, x in values.items():
-        if name.startswith(LEAD_PREFIX):
-            out[name] = _round_to(x, step_g, bounds[name].lower, bounds[name].upper)
-        elif name == TENSION:
-            out[name] = _round_to(x, step_lb, bounds[name].lower, bounds[name].upper)
-    budget = d.constraints.lead_total_max_g
-    lead = [n for n in out if n.startswith(LEAD_PREFIX)]
-    while budget is not None and sum(out[n] for n in lead) > budget + 1e-9:
-        ups = [n for n in lead if out[n] - step_g >= bounds[n].lower - 1e-9]
-        if not ups:
-            break
-        worst = max(ups, key=lambda n: out[n] - values[n])
-        out[worst] = float(out[worst] - step_g)
-    return out
+    return round_each(values, steps, {v.name: (v.lower, v.upper) for v in d.variables}, d.constraints.lead_total_max_g)
 
 
 def make_recipe(cfg: Config, values: dict, level: float | None = None, baseline_spec: dict | None = None) -> Recipe:

@@ -221,40 +221,71 @@ def _rigid_ok(cfg: Config, grid: dict) -> tuple[np.ndarray, np.ndarray]:
     return ok, np.broadcast_to(off_centre, (size,))
 
 
-def nearest_on_grid(cfg: Config, values: dict, steps: dict) -> dict | None:
-    """The recipe on the bench's steps nearest ``values`` that meets the rigid-body bounds as written.
+def nearest_steps(values: dict, steps: dict, bounds: dict, rigid_ok) -> dict | None:
+    """The combination of the bench's steps nearest ``values`` that meets the rigid-body bounds as written.
 
     Parameters
     ----------
-    cfg : Config
-        The design problem.
     values : dict
-        The optimum's design-variable values (lead [g], tension [lb], model parameters).
+        The optimum's design-variable values (lead [g], tension [lb], others).
     steps : dict
-        The resolution of each rounded variable (lead [g], tension [lb]); the others stay.
+        The resolution of each rounded variable; the others stay.
+    bounds : dict
+        ``(lower, upper)`` of each rounded variable.
+    rigid_ok : callable
+        ``rigid_ok(grid) -> (ok, off_centre)``: for arrays of values by name (one entry per
+        combination), which meet the design problem's rigid-body bounds as written and how far
+        each sits from the centres of the two-sided bounds (squared, in half-widths, summed).
 
     Returns
     -------
     dict or None
         The rounded values (every variable), or None when no combination of the neighbourhood
         meets the bounds. Of those that meet them, the least ``sum(((value - optimum) / step)^2)
-        + sum(((q - centre) / half-width)^2)`` over the two-sided spec bounds (a target with its
-        tolerance, or a min and a max): a step away from the optimum weighs as much as a number
-        moved from the centre of its bound to its edge, so the recipe lands near the target, not
-        on the edge of its tolerance.
+        + off_centre``: a step away from the optimum weighs as much as a number moved from the
+        centre of its bound to its edge, so the recipe lands near the target, not on the edge of
+        its tolerance.
     """
-    bounds = {v.name: v for v in cfg.design.variables}
     names = [n for n in values if n in steps]
-    reach = REACH
-    options = [_candidates(values[n], bounds[n].lower, bounds[n].upper, steps[n], reach) for n in names]
+    options = [_candidates(values[n], *bounds[n], steps[n], REACH) for n in names]
     if math.prod(len(o) for o in options) > MAX_COMBINATIONS:
-        options = [_candidates(values[n], bounds[n].lower, bounds[n].upper, steps[n], 0) for n in names]
+        options = [_candidates(values[n], *bounds[n], steps[n], 0) for n in names]
     combos = np.array(list(itertools.product(*options)), dtype=float)  # at most 2^n (or the cap) rows
     grid = {n: combos[:, i] for i, n in enumerate(names)}
     grid.update({n: np.full(len(combos), float(v)) for n, v in values.items() if n not in steps})
-    ok, off_centre = _rigid_ok(cfg, grid)
+    ok, off_centre = rigid_ok(grid)
     if not ok.any():
         return None
     distance = sum(((combos[:, i] - values[n]) / steps[n]) ** 2 for i, n in enumerate(names))
     best = int(np.argmin(np.where(ok, distance + off_centre, np.inf)))
     return {n: float(grid[n][best]) if n in steps else values[n] for n in values}
+
+
+def nearest_on_grid(cfg: Config, values: dict, steps: dict) -> dict | None:
+    """A lumped solve's recipe on the bench's steps (:func:`nearest_steps`, the bounds of ``cfg.design``:
+    spec-sheet numbers, the lead budget, a total mass)."""
+    bounds = {v.name: (v.lower, v.upper) for v in cfg.design.variables}
+    return nearest_steps(values, steps, bounds, lambda grid: _rigid_ok(cfg, grid))
+
+
+def round_to_step(x: float, step: float, lower: float, upper: float) -> float:
+    """``x`` to the nearest multiple of ``step`` inside [lower, upper] (at a bound if none is)."""
+    lo, hi = math.ceil(lower / step - 1e-9) * step, math.floor(upper / step + 1e-9) * step
+    if lo > hi:
+        return min(max(x, lower), upper)
+    return float(min(max(round(x / step) * step, lo), hi))
+
+
+def round_each(values: dict, steps: dict, bounds: dict, lead_budget: float | None) -> dict:
+    """Each rounded value to its nearest step within its bounds, the largest round-ups of lead
+    taken down while the lead [g] would exceed ``lead_budget`` (when no combination of
+    :func:`nearest_steps` meets the bounds)."""
+    out = {n: round_to_step(x, steps[n], *bounds[n]) if n in steps else x for n, x in values.items()}
+    lead = [n for n in out if n.startswith(LEAD_PREFIX)]
+    while lead_budget is not None and sum(out[n] for n in lead) > lead_budget + 1e-9:
+        ups = [n for n in lead if out[n] - steps[n] >= bounds[n][0] - 1e-9]
+        if not ups:
+            break
+        worst = max(ups, key=lambda n: out[n] - values[n])
+        out[worst] = float(out[worst] - steps[worst])
+    return out

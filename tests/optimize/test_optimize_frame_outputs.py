@@ -1,0 +1,40 @@
+"""What a frame solve with lead writes: the recipe on the bench's steps, recipe.md and a customised
+config that loads back as the racket the recipe describes (checked by the parallel-axis theorem)."""
+
+import json
+
+import pytest
+import yaml
+
+from racketopt.analysis.frame_study import frame_of
+from racketopt.cli import main
+from racketopt.config.schema import load
+
+TIP = 0.6858 - 0.01                                   # 12 o'clock [m from the butt]
+PER_G = (TIP - 0.10) ** 2 * 10.0                      # kg cm^2 of swingweight per g there
+SETUP = {"elements": 16, "window_ms": 20, "samples": 120}
+DESIGN = {"objective": {"name": "worst_vibration", "zone_from_tip_cm": [15, 19], "points": 1},
+          "variables": {"lead_g": {"12_oclock": [0, 10]}},
+          "constraints": {"swingweight_kgcm2": [326, 327], "lead_total_g": [0, 5]}, "solver": {"max_iter": 30}}
+
+
+def test_a_lead_solve_writes_a_recipe_and_a_config_of_the_racket_it_builds(frame_config, tmp_path, capsys):
+    raw = frame_config({"model.frame": SETUP, "design": DESIGN}).raw
+    path = tmp_path / "lead.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    out = tmp_path / "out"
+    assert main(["solve", str(path), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "recipe (rounded, re-verified, holds every constraint): Add 2.0 g at 12 o'clock" in printed
+    record = json.loads((out / "result.json").read_text())
+    recipe = record["recipe"]
+    assert recipe["usable"] and recipe["lead_total_g"] == 2.0
+    assert recipe["spec_sheet"]["swingweight_kgcm2"] == pytest.approx(320 + 2.0 * PER_G, rel=1e-10)
+    assert recipe["spec_sheet"]["mass_g"] == pytest.approx(320.0, rel=1e-12)
+    assert recipe["verified"]["constraints"]["lead_total_g"]["holds"]
+    assert "add 2.0 g at 12 o'clock" in (out / "recipe.md").read_text()
+    customised = load(out / "customised.yaml")
+    assert dict(customised.racket.lead_g) == {"12_oclock": 2.0}
+    p = frame_of(customised).mass_properties()
+    assert p["swingweight"] * 1e4 == pytest.approx(recipe["spec_sheet"]["swingweight_kgcm2"], rel=1e-12)
+    assert p["balance"] * 100 == pytest.approx(recipe["spec_sheet"]["balance_cm"], rel=1e-12)
