@@ -95,7 +95,7 @@ def _impact_point(cfg, args) -> float:
 
 
 #: The commands that take a frame config (``model.kind: frame``); the others refuse one (docs/frame.md, section 7).
-FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve")
+FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve", "match")
 
 
 def lumped_only(cfg, command: str):

@@ -29,7 +29,7 @@ explorer) and CasADi expressions (the design NLP, with exact derivatives).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Mapping
 
 from .racket import IN, Racket, face_centre_from_tip, tension_lb_per_bed, tension_from_k1, HEAD_ASPECT
@@ -199,3 +199,17 @@ def params_of_design(cfg, values: Mapping[str, float]):
         return params
     new = customised(params.as_dict(), changes, cfg.racket, lead_positions(cfg.racket))
     return params.replace(**{k: float(new[k]) for k in ("m2", "m3", "I", "k1")})
+
+
+def with_configured_lead(cfg):
+    """``cfg`` with its ``racket.lead_g`` (a frame config's lead) in its lumped parameters.
+
+    The lumped parameters of a spec-sheet config reproduce the sheet's mass, balance and
+    swingweight exactly, and :func:`customised` adds a point mass to them by the parallel-axis
+    theorem: the rigid-body numbers of the result are the frame's with its lead, exactly. A
+    config without lead is returned as it is.
+    """
+    if cfg.racket is None or not cfg.racket.lead_g:
+        return cfg
+    params = params_of_design(cfg, {LEAD_PREFIX + name: grams for name, grams in cfg.racket.lead_g})
+    return replace(cfg, params=params)

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..config.customise import LEAD_PREFIX, customised, lead_positions, params_of_design
+from ..config.customise import LEAD_PREFIX, customised, lead_positions, params_of_design, with_configured_lead
 from ..config.params import Params
 from ..config.racket import mass_properties
 from ..config.spec_quantities import spec_quantity
@@ -189,11 +189,17 @@ def match(reference, target, positions=DEFAULT_POSITIONS, max_g: float = 20.0, t
     max_places : int, optional
         Most positions that get lead (default 3; None: any number).
 
+    A frame config's own lead (``racket.lead_g``) is part of its numbers, reference and target
+    alike (:func:`racketopt.config.customise.with_configured_lead`); the recipe is added to it.
+
     Raises
     ------
     BadInput
         On an unknown position, too many positions or a cap below one place (before any work).
     """
+    target = with_configured_lead(target)
+    if not isinstance(reference, dict):
+        reference = with_configured_lead(reference)
     tol = {**TOLERANCES, **(tolerances or {})}
     names = check_positions(target, positions)
     known = lead_positions(target.racket)

@@ -1,15 +1,23 @@
-"""What ``racketopt match`` prints and writes: recipe.md, match.json and matched.yaml."""
+"""What ``racketopt match`` prints and writes: recipe.md, match.json and matched.yaml.
+
+On a frame target (``model.kind: frame``) the spec sheets are the frame model's, before and after
+the recipe (:mod:`.frame_match`: free f1, the node, the three sweet spots in cm from the tip), and
+matched.yaml is the target with the recipe added to its ``racket.lead_g``.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from ..analysis.frame_outputs import frame_record
+from ..analysis.frame_study import frame_of
 from ..analysis.specsheet import spec_sheet
 from ..config.customise import lead_positions
 from ..config.derived import config_text, derived_config
 from ..errors import Interrupted
 from ..io.files import write_json, write_text
 from ..io.record import provenance
+from .frame_match import frame_effect, matched_frame_config
 from .match import MATCHED, MISS_DIGITS, UNITS, Match, match, miss_words
 from .recipe_text import caveat_notes, instructions, notes, spec_table, spots_table
 
@@ -50,7 +58,34 @@ def one_more_place_lines(result: Match, target) -> list[str]:
             f"summed in tolerances {more['misses_now']:.2f} -> {more['misses']:.2f}."]
 
 
-def match_markdown(reference, target, result: Match, sheets: dict) -> str:
+#: The frame's rows of a match: key, label, format.
+FRAME_ROWS = (("mass_g", "mass [g]", ".1f"), ("balance_cm", "balance [cm]", ".2f"),
+              ("swingweight_kgcm2", "swingweight [kg cm^2]", ".1f"), ("frequency_free_hz", "free frame f1 [Hz]", ".1f"),
+              ("node_from_tip_cm", "node of mode 1 [cm from the tip]", ".1f"))
+SPOTS = ("vibration", "shock", "power")
+
+
+def frame_rows(frame: dict) -> list[tuple[str, list[str]]]:
+    """(label, cells) of the frame's numbers, one cell per racket: reference (if a frame), target, matched."""
+    columns = [frame[k] for k in ("reference", "target", "matched") if k in frame]
+    rows = [(label, [format(c[key], fmt) for c in columns]) for key, label, fmt in FRAME_ROWS]
+    rows += [(f"{k} sweet spot [cm from the tip]", [f"{c['sweet_spots_from_tip_cm'][k]:.1f}" for c in columns])
+             for k in SPOTS]
+    return rows
+
+
+def _frame_markdown(frame: dict) -> list[str]:
+    heads = [h for k, h in (("reference", "reference"), ("target", "target before"), ("matched", "matched"))
+             if k in frame]
+    lines = ["## The frame before and after (frame model)", "", f"| | {' | '.join(heads)} |",
+             "|---|" + "---:|" * len(heads)]
+    lines += [f"| {label} | {' | '.join(cells)} |" for label, cells in frame_rows(frame)]
+    return lines + ["", "The lead is point masses on the flexible frame (docs/frame.md): mass, balance and swingweight "
+                    "are the parallel-axis theorem's; the frequency, the node and the sweet spots are the frame "
+                    "model's with the lead on it.", ""]
+
+
+def match_markdown(reference, target, result: Match, sheets: dict, frame: dict | None = None) -> str:
     """recipe.md of a match: the steps, the rackets' spec sheets and sweet spots, the misses, what binds."""
     lead = _lead_items(result, target)
     title = f"make {target.name} match {_reference_name(reference)}"
@@ -74,6 +109,8 @@ def match_markdown(reference, target, result: Match, sheets: dict) -> str:
         lines.append(f"| {k} [{UNITS[k]}] | {result.reference[k]:.{d}f} | {result.target[k]:.{d}f} | "
                      f"{result.matched[k]:.{d}f} | {result.miss[k]:+.{d}f} | ±{result.tolerances[k]:g} | "
                      f"{'inside' if inside else '**outside**'} |")
+    if frame is not None:
+        return "\n".join(lines + ["", *_frame_markdown(frame)])
     columns = ([("reference", sheets["reference"])] if "reference" in sheets else []) + \
         [("target before", sheets["target"]), ("matched", sheets["matched"])]
     vs = "reference" if "reference" in sheets else "target before"
@@ -108,14 +145,27 @@ def match_and_write(reference, target, out, positions, max_g: float, tolerances:
             "provenance": provenance(target, **extra)})
         raise Interrupted(None, f"wrote {out}/match.json ({message})") from None
     name = _reference_name(reference)
-    sheets = {"target": spec_sheet(target).as_json(), "matched": spec_sheet(target, result.params).as_json()}
-    if not isinstance(reference, dict):
-        sheets["reference"] = spec_sheet(reference).as_json()
+    description = f"{target.name} with lead to match {name}"
     lead = _lead_items(result, target)
-    write_text(out / "recipe.md", match_markdown(reference, target, result, sheets))
-    data = derived_config(target, result.params, None, f"{target.name}_matched", f"{target.name} with lead to match {name}")
+    method = ("least total lead within the tolerances (IPOPT); the recipe: an integer program over the bench's "
+              "steps (scipy milp), nearest the reference within the tolerances, on at most max_places places")
+    reference_config = None if isinstance(reference, dict) else reference.raw
+    if target.kind == "frame":  # the frame model's numbers before and after; the lead in racket.lead_g
+        data, matched_cfg = matched_frame_config(target, result.grams, f"{target.name}_matched", description)
+        frame = sheets = frame_effect(reference, target, matched_cfg)
+        record = frame_record(target, frame_of(matched_cfg), reference_config=reference_config, method=method)
+        kept = "The spec sheet is the target's before the lead; racket.lead_g holds all of it."
+    else:
+        frame = None
+        sheets = {"target": spec_sheet(target).as_json(), "matched": spec_sheet(target, result.params).as_json()}
+        if not isinstance(reference, dict):
+            sheets["reference"] = spec_sheet(reference).as_json()
+        data = derived_config(target, result.params, None, f"{target.name}_matched", description)
+        record = provenance(target, reference_config=reference_config, method=method)
+        kept = None
+    write_text(out / "recipe.md", match_markdown(reference, target, result, sheets, frame))
     header = [f"{target.name} with the lead of racketopt match ({result.status}) to match {name}:",
-              *("  " + step for step in instructions(lead, None))]
+              *("  " + step for step in instructions(lead, None)), *([kept] if kept else [])]
     write_text(out / "matched.yaml", config_text(data, header))
     more = result.one_more_place
     write_json(out / "match.json", {
@@ -128,11 +178,8 @@ def match_and_write(reference, target, out, positions, max_g: float, tolerances:
         "unreachable": result.unreachable,
         "numbers": {"reference": result.reference, "target": result.target, "matched": result.matched,
                     "miss": result.miss, "tolerances": result.tolerances, "units": UNITS},
-        "spec_sheets": sheets, "matched_params": result.params.as_dict(),
-        "provenance": provenance(target, reference_config=None if isinstance(reference, dict) else reference.raw,
-                                 method="least total lead within the tolerances (IPOPT); the recipe: an integer "
-                                 "program over the bench's steps (scipy milp), nearest the reference within the "
-                                 "tolerances, on at most max_places places")})
+        "model": target.kind, "spec_sheets": sheets, "matched_params": result.params.as_dict(),
+        "provenance": record})
     log(f"{result.status}: {result.message}")
     for step in instructions(lead, None):
         log(f"  {step}")
@@ -145,5 +192,11 @@ def match_and_write(reference, target, out, positions, max_g: float, tolerances:
             f"miss {miss_words(k, result.miss[k], result.tolerances[k]).split(' by ', 1)[1]}")
     for line in one_more_place_lines(result, target):
         log(f"  {line}")
+    if frame is not None:
+        heads = [h for k, h in (("reference", "reference"), ("target", "before"), ("matched", "matched"))
+                 if k in frame]
+        log(f"  the frame (frame model){'':<18}" + "".join(f"{h:>11}" for h in heads))
+        for label, cells in frame_rows(frame):
+            log(f"  {label:<41}" + "".join(f"{c:>11}" for c in cells))
     log(f"wrote recipe.md, match.json and matched.yaml to {out}")
     return result
