@@ -149,7 +149,8 @@ def solve_frame(cfg: Config, space: FrameSpace | None = None) -> FrameSolveResul
     seconds = time.perf_counter() - start
     stats = solver.stats()
     ipopt_status = stats.get("return_status", "unknown")
-    x = np.array(res["x"]).ravel()
+    # IPOPT relaxes its bounds by 1e-8 internally: no lead of -5e-8 g, no factor a hair outside its bound
+    x = np.clip(np.array(res["x"]).ravel()[:len(lo)], 0.0, 1.0)
     optimum = {n: float(lo[i] + (hi[i] - lo[i]) * x[i]) for i, n in enumerate(space.names)}
     model = space.model_at(optimum)
     xs = space.zone()
