@@ -18,6 +18,7 @@ DESIGN = {"objective": {"name": "worst_vibration", "zone_from_tip_cm": [15, 19],
           "constraints": {"swingweight_kgcm2": [326, 327], "lead_total_g": [0, 5]}, "solver": {"max_iter": 30}}
 
 
+@pytest.mark.slow
 def test_a_lead_solve_writes_a_recipe_and_a_config_of_the_racket_it_builds(frame_config, tmp_path, capsys):
     raw = frame_config({"model.frame": SETUP, "design": DESIGN}).raw
     path = tmp_path / "lead.yaml"
@@ -38,3 +39,29 @@ def test_a_lead_solve_writes_a_recipe_and_a_config_of_the_racket_it_builds(frame
     p = frame_of(customised).mass_properties()
     assert p["swingweight"] * 1e4 == pytest.approx(recipe["spec_sheet"]["swingweight_kgcm2"], rel=1e-12)
     assert p["balance"] * 100 == pytest.approx(recipe["spec_sheet"]["balance_cm"], rel=1e-12)
+
+
+@pytest.mark.slow
+def test_a_recipe_no_step_holds_is_not_a_recipe_and_writes_no_config(frame_config, tmp_path):
+    from racketopt.optimize.frame_outputs import frame_solve_lines, write_frame_solve
+    from racketopt.optimize.frame_solve import solve_frame
+
+    narrow = {**DESIGN, "constraints": {"swingweight_kgcm2": [326, 326.2]}}   # 1.5 g reads 325.0, 2.0 g 326.6
+    cfg = frame_config({"model.frame": SETUP, "design": narrow})
+    (tmp_path / "customised.yaml").write_text("name: left from an earlier run\n")
+    record = write_frame_solve(cfg, solve_frame(cfg), tmp_path)
+    assert record["status"] == "optimal" and not record["recipe"]["usable"]
+    assert "swingweight_kgcm2" in record["recipe"]["not_usable_because"]
+    value = record["recipe"]["verified"]["constraints"]["swingweight_kgcm2"]["value"]
+    assert value == pytest.approx(320 + 2.0 * PER_G, rel=1e-10) or value == pytest.approx(320 + 1.5 * PER_G, rel=1e-10)
+    assert not (tmp_path / "customised.yaml").exists()
+    assert (tmp_path / "recipe.md").read_text().startswith("# Not a recipe")
+    assert any(line.startswith("NO RECIPE TO BUILD") for line in frame_solve_lines(record))
+
+
+def test_the_shipped_frame_lead_problem_validates():
+    from pathlib import Path
+    cfg = load(Path(__file__).resolve().parents[2] / "configs" / "customise" / "pure_drive_lead_frame.yaml")
+    d = cfg.frame_design
+    assert cfg.kind == "frame" and len(d.lead_names) == 5 and "string_tension_lb" in d.variables
+    assert d.constraints["lead_total_g"] == (0.0, 10.0)
