@@ -34,6 +34,8 @@ def test_a_lead_solve_writes_a_recipe_and_a_config_of_the_racket_it_builds(frame
     assert recipe["spec_sheet"]["mass_g"] == pytest.approx(320.0, rel=1e-12)
     assert recipe["verified"]["constraints"]["lead_total_g"]["holds"]
     assert "add 2.0 g at 12 o'clock" in (out / "recipe.md").read_text()
+    header = (out / "curves.csv").read_text().splitlines()[0].split(",")
+    assert {"vibration_baseline", "vibration_optimum", "vibration_recipe"} <= set(header)
     customised = load(out / "customised.yaml")
     assert dict(customised.racket.lead_g) == {"12_oclock": 2.0}
     p = frame_of(customised).mass_properties()

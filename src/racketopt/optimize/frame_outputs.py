@@ -3,8 +3,8 @@
 - ``result.json``: status (IPOPT's too), the variables baseline → optimum in bench units, the
   worst handle vibration of the baseline, of the NLP and verified, each constraint with its
   bounds and whether it holds as written, the spec sheets before and after, provenance;
-- ``curves.csv``: the three measures of baseline and optimum over the strung face, in cm from
-  the tip;
+- ``curves.csv``: the three measures of baseline and optimum (and the recipe) over the strung
+  face, in cm from the tip;
 - ``sweet_spot.png``: the vibration curves of both, the zone shaded;
 - with lead among the variables, the recipe on the bench's steps, verified again
   (:mod:`.frame_recipe`): ``result.json`` key ``recipe``, ``recipe.md``, and ``customised.yaml``
@@ -75,11 +75,14 @@ def write_frame_solve(cfg: Config, result: FrameSolveResult, out) -> dict:
     v0 = cfg.params.v0
     before = sweep_model(frame_of(cfg), face, v0)
     after = sweep_model(result.model, face, v0)
+    rounded = None if result.recipe is None else sweep_model(result.recipe.model, face, v0)
     tip = before.from_tip(before.measures.positions)
     write_columns(out / "curves.csv", {
         "from_tip_cm": tip,
         **{f"{k}_baseline": before.measures.of(k) for k in ("vibration", "shock", "power")},
-        **{f"{k}_optimum": after.measures.of(k) for k in ("vibration", "shock", "power")}})
+        **{f"{k}_optimum": after.measures.of(k) for k in ("vibration", "shock", "power")},
+        **({} if rounded is None else
+           {f"{k}_recipe": rounded.measures.of(k) for k in ("vibration", "shock", "power")})})
     zone = tuple(cfg.frame_design.zone_from_tip_cm)
     title = f"{cfg.name}: worst handle vibration over {zone[0]:g}-{zone[1]:g} cm from the tip ({result.status})"
     save_figure(frame_design_figure(tip, before.measures.vibration, after.measures.vibration, zone, title),
@@ -101,7 +104,7 @@ def write_frame_solve(cfg: Config, result: FrameSolveResult, out) -> dict:
     written = ["result.json", "curves.csv", "sweet_spot.png"]
     if result.recipe is not None:
         why_not = not_usable(result)
-        after_recipe = sheet_numbers(result.recipe.model, sweep_model(result.recipe.model, face, v0))
+        after_recipe = sheet_numbers(result.recipe.model, rounded)
         record["recipe"] = {**result.recipe.as_dict(), "spec_sheet": after_recipe,
                             "resolution_g": cfg.frame_design.recipe.resolution_g,
                             "tension_resolution_lb": cfg.frame_design.recipe.tension_resolution_lb,
