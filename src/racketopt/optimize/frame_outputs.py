@@ -85,7 +85,10 @@ def write_frame_solve(cfg: Config, result: FrameSolveResult, out) -> dict:
            {f"{k}_recipe": rounded.measures.of(k) for k in ("vibration", "shock", "power")})})
     zone = tuple(cfg.frame_design.zone_from_tip_cm)
     title = f"{cfg.name}: worst handle vibration over {zone[0]:g}-{zone[1]:g} cm from the tip ({result.status})"
-    save_figure(frame_design_figure(tip, before.measures.vibration, after.measures.vibration, zone, title),
+    label = "" if result.recipe is None else \
+        f"recipe on the bench's steps ({result.recipe.lead_total_g:.1f} g of lead, verified again)"
+    save_figure(frame_design_figure(tip, before.measures.vibration, after.measures.vibration, zone, title,
+                                    None if rounded is None else rounded.measures.vibration, label),
                 out / "sweet_spot.png")
     record = {
         "status": result.status, "model": "frame", "ipopt_status": result.ipopt_status,

@@ -80,13 +80,16 @@ def frame_modes_figure(from_tip_cm, shapes, frequencies_hz, nodes_cm, title: str
     return fig
 
 
-def frame_design_figure(from_tip_cm, baseline, optimum, zone_cm, title: str):
-    """Handle vibration [m/s] of baseline and optimum against the impact point [cm from the tip], the zone shaded."""
+def frame_design_figure(from_tip_cm, baseline, optimum, zone_cm, title: str, recipe=None, recipe_label: str = ""):
+    """Handle vibration [m/s] of baseline and optimum (and a lead recipe's, ``recipe`` with its
+    ``recipe_label``) against the impact point [cm from the tip], the zone shaded."""
     fig = new_figure((8.0, 4.4))
     ax = fig.add_subplot(1, 1, 1)
     ax.axvspan(*zone_cm, color="0.9", label=f"zone {zone_cm[0]:g}-{zone_cm[1]:g} cm")
     ax.plot(from_tip_cm, baseline, color="0.4", ls="--", label="baseline")
     ax.plot(from_tip_cm, optimum, color="tab:blue", label="optimum (verified on its own modes)")
+    if recipe is not None:
+        ax.plot(from_tip_cm, recipe, color="tab:orange", ls=":", lw=2.0, label=recipe_label or "recipe")
     ax.set_xlabel("impact point [cm from the tip]")
     ax.set_ylabel("handle vibration, RMS [m/s]")
     ax.set_xlim(float(min(from_tip_cm)), float(max(from_tip_cm)))
