@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..config.customise import lead_positions
 from ..config.frame_section import REGIONS
 from ..config.schema import Config
 from ..errors import IntegrationError
@@ -152,10 +153,18 @@ def frame_spec(cfg: Config, with_spots: bool = True) -> dict:
            "frequencies_hand_held_hz": list(held_f[:3]) if model.grip is not None else None,
            "damping_ratios_hand_held": list(held_z[:3]) if model.grip is not None else None,
            "node_from_tip_cm": model.node_from_tip() * 100,
-           "percussion_centre_hand_from_tip_cm": (length - model.percussion_centre()) * 100}
+           "percussion_centre_hand_from_tip_cm": (length - model.percussion_centre()) * 100,
+           "lead": lead_items(cfg), "lead_total_g": sum(g for _, g in cfg.racket.lead_g)}
     if with_spots:
         out["sweet_spots"] = spots_dict(frame_sweep(cfg))
     return plain(out)
+
+
+def lead_items(cfg: Config) -> list[dict]:
+    """The config's ``racket.lead_g``: ``position``, ``label``, ``grams``, ``from_butt_cm`` of each."""
+    places = lead_positions(cfg.racket)
+    return [{"position": n, "label": places[n].label, "grams": g, "from_butt_cm": places[n].from_butt * 100}
+            for n, g in cfg.racket.lead_g]
 
 
 def frame_spec_lines(spec: dict) -> list[str]:
@@ -165,6 +174,9 @@ def frame_spec_lines(spec: dict) -> list[str]:
              f"({spec['points_head_light']:+.1f} pts HL), swingweight {spec['swingweight_kgcm2']:.1f}, "
              f"recoilweight {spec['recoilweight_kgcm2']:.1f} kg cm^2, RA {spec['ra']:.1f} (simulated test)",
              "frequencies, free frame: " + ", ".join(f"{v:.1f}" for v in f) + " Hz"]
+    if spec.get("lead"):
+        lines.insert(1, f"with {spec['lead_total_g']:.1f} g of lead (racket.lead_g): " + ", ".join(
+            f"{i['grams']:.1f} g {i['label']} ({i['from_butt_cm']:.1f} cm from the butt)" for i in spec["lead"]))
     if spec["frequencies_hand_held_hz"]:
         lines.append("frequencies, hand-held frame: " + ", ".join(
             f"{v:.1f} Hz (damping {z * 100:.1f} %)" for v, z in zip(spec["frequencies_hand_held_hz"],
