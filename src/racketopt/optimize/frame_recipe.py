@@ -17,10 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis.frame_measures import measures
 from ..config.customise import LEAD_PREFIX, TENSION
 from ..model.frame.model import FrameModel
-from ..simulation.frame_runs import run_frame
 from .frame_nlp import FrameSpace
 from .rounding import nearest_steps, round_each
 from .verification import within
@@ -108,7 +106,7 @@ def rounded_design(space: FrameSpace, values: dict) -> dict:
     return round_each(values, steps, d.variables, budget)
 
 
-def make_frame_recipe(space: FrameSpace, values: dict, labels: dict, v0: float, bench_of) -> FrameRecipe:
+def make_frame_recipe(space: FrameSpace, values: dict, labels: dict, verify) -> FrameRecipe:
     """Round a frame optimum's lead (and tension) to the bench's steps, rebuild it and verify it.
 
     Parameters
@@ -118,19 +116,13 @@ def make_frame_recipe(space: FrameSpace, values: dict, labels: dict, v0: float, 
         The optimum's design-variable values (bench units).
     labels : dict
         Position name -> how a recipe says it ("at 12 o'clock").
-    v0 : float
-        Ball speed [m/s].
-    bench_of : callable
-        ``bench_of(model) -> {name: value}``: the verified constraint numbers of a frame (the
-        solve's own, so that the recipe is checked exactly as the optimum is).
+    verify : callable
+        ``verify(values) -> (worst [m/s], {name: (value, lower, upper, holds)}, FrameModel)``: the
+        solve's own verification (:func:`racketopt.optimize.frame_solve.verify_design`), so that the
+        recipe is checked exactly as the optimum is.
     """
     rounded = rounded_design(space, values)
-    model = space.model_at(rounded)
-    worst = float(np.max(measures(run_frame(model, space.zone(), v0)).vibration))
-    numbers = bench_of(model)
-    numbers["lead_total_g"] = float(sum(rounded[n] for n in space.lead_at))
-    constraints = {n: (float(numbers[n]), a, b, bool(within(numbers[n], a, b)))
-                   for n, (a, b) in space.design.constraints.items()}
+    worst, constraints, model = verify(rounded)
     lead = [{"position": n[len(LEAD_PREFIX):], "label": labels[n[len(LEAD_PREFIX):]],
              "from_butt_cm": x * 100, "optimum_g": float(values[n]), "grams": float(rounded[n])}
             for n, x in space.lead_at.items()]
