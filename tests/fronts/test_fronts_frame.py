@@ -63,3 +63,24 @@ def test_the_multiplier_slope_is_the_fronts_finite_difference_slope(front):
     a, m, b = front.points
     central = (b.objective - a.objective) / (b.bound - a.bound)
     assert m.slope > 0 and m.slope == pytest.approx(central, rel=0.03)
+
+
+def test_a_front_over_the_lead_budget_prices_a_gram_as_its_finite_differences(frame_config, tmp_path):
+    """Lead as a design variable on a front: the multiplier of the budget (CasADi's exact derivatives in the
+    grams) against the verified points' finite differences, and the front written in grams."""
+    from racketopt.report.frame_fronts import write_frame_front
+
+    lead = {"objective": {"name": "worst_vibration", "zone_from_tip_cm": [15, 19], "points": 1},
+            "variables": {"lead_g": {"12_oclock": [0, 10], "butt_cap": [0, 10]}},
+            "constraints": {"swingweight_kgcm2": [320, 330], "lead_total_g": [0, 6]}, "solver": {"max_iter": 30}}
+    cfg = frame_config({"model.frame": {"elements": 16, "window_ms": 20, "samples": 120}, "design": lead,
+                        "pareto": {"bound": "lead_total_g_max", "from": 2, "to": 6, "points": 3}})
+    front = frame_front(cfg, log=lambda *a: None)
+    assert [p.status for p in front.points] == ["optimal"] * 3, [p.message for p in front.points]
+    for p in front.points:     # the budget binds: every gram goes on, in the butt cap (it lowers the vibration)
+        assert p.quantity == pytest.approx(p.bound, rel=1e-5)
+    slopes, fd = [p.slope for p in front.points], [p.slope_fd for p in front.points]
+    assert all(s < 0 for s in slopes)
+    assert np.allclose(slopes, fd, rtol=0.05)
+    write_frame_front(front, tmp_path, lambda *a: None)
+    assert (tmp_path / "front.png").is_file() and "lead_total_g" in (tmp_path / "front.csv").read_text()

@@ -51,6 +51,11 @@ FRAME_CONSTRAINTS = {"swingweight_kgcm2": "kg cm^2", "balance_cm": "cm from the 
 FRAME_OBJECTIVES = ("worst_vibration",)
 
 
+def frame_variable(name: str) -> tuple[str, str]:
+    """(meaning, unit) of a frame design variable (``lead_g.<position>`` is ``lead_g``'s)."""
+    return FRAME_VARIABLES["lead_g" if name.startswith(LEAD_PREFIX) else name]
+
+
 @dataclass(frozen=True)
 class FrameDesign:
     """A frame design problem (bench units as given).

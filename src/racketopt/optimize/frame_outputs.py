@@ -21,17 +21,12 @@ from ..analysis.frame_outputs import frame_record, spots_dict
 from ..analysis.frame_study import FrameSweep, frame_of, strung_face, sweep_model
 from ..config.customise import LEAD_PREFIX, TENSION
 from ..config.derived import config_text, with_lead
-from ..config.frame_design import FRAME_CONSTRAINTS, FRAME_VARIABLES
+from ..config.frame_design import FRAME_CONSTRAINTS, frame_variable
 from ..config.schema import Config
 from ..io.files import plain, write_columns, write_json, write_text
 from ..model.frame.model import FrameModel
 from .frame_solve import FrameSolveResult
 from .recipe_text import instructions, one_line
-
-
-def _variable(name: str) -> tuple[str, str]:
-    """(meaning, unit) of a frame design variable (``lead_g.<position>`` is ``lead_g``'s)."""
-    return FRAME_VARIABLES["lead_g" if name.startswith(LEAD_PREFIX) else name]
 
 
 def not_usable(result: FrameSolveResult) -> str:
@@ -94,7 +89,7 @@ def write_frame_solve(cfg: Config, result: FrameSolveResult, out) -> dict:
         "status": result.status, "model": "frame", "ipopt_status": result.ipopt_status,
         "iterations": result.iterations, "seconds": result.seconds,
         "variables": {n: {"baseline": result.baseline[n], "optimum": result.optimum[n],
-                          "unit": _variable(n)[1], "meaning": _variable(n)[0]} for n in result.names},
+                          "unit": frame_variable(n)[1], "meaning": frame_variable(n)[0]} for n in result.names},
         "objective": {"name": "worst_vibration", "unit": "m/s (RMS of the handle's bending velocity)",
                       "zone_from_tip_cm": list(zone), "baseline": result.worst_baseline,
                       "optimum_nlp": result.worst_nlp, "optimum_verified": result.worst_verified},

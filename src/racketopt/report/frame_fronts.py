@@ -13,7 +13,7 @@ from pathlib import Path
 from ..analysis.frame_outputs import frame_record
 from ..analysis.frame_study import frame_of
 from ..config.caveats import caveats, quantity_caveat, tag
-from ..config.frame_design import FRAME_VARIABLES
+from ..config.frame_design import frame_variable
 from ..fronts.points import Front
 from ..io.files import plain, write_csv, write_json
 from .fronts import _num, _quantity_column, jumps_to, summary_lines
@@ -25,9 +25,11 @@ METHOD = ("epsilon-constraint on one end of a constraint's range of the frame de
           "verified as solve verifies a frame design (the design's own modes, exact contact); slope = IPOPT's "
           "multiplier of the swept row through the objective's square root (envelope theorem)")
 #: The quantities' names on the axes.
-WORDS = {"swingweight_kgcm2": "swingweight", "balance_cm": "balance", "ra": "RA"}
+WORDS = {"swingweight_kgcm2": "swingweight", "balance_cm": "balance", "ra": "RA", "mass_g": "mass",
+         "lead_total_g": "lead over all positions"}
 #: Axis units of the bounded quantities (bench units).
-AXIS_UNITS = {"swingweight_kgcm2": "kg cm²", "balance_cm": "cm from the butt", "ra": "RA"}
+AXIS_UNITS = {"swingweight_kgcm2": "kg cm²", "balance_cm": "cm from the butt", "ra": "RA", "mass_g": "g",
+              "lead_total_g": "g"}
 
 
 def frame_front_rows(front: Front) -> tuple[list[str], list[list]]:
@@ -103,7 +105,7 @@ def write_frame_front(front: Front, out, log=print) -> None:
     status = [p.status for p in pts]
     save_figure(front_figure(quantity, objective, status, [p.dominated for p in pts], [p.knee for p in pts],
                              (front.baseline_quantity, front.baseline_objective), labels, slopes), out / "front.png")
-    designs = {f"{n} [{FRAME_VARIABLES[n][1]}]": ([p.values.get(n, nan) for p in pts], lo, hi)
+    designs = {f"{n} [{frame_variable(n)[1]}]": ([p.values.get(n, nan) for p in pts], lo, hi)
                for n, (lo, hi) in front.cfg.frame_design.variables.items()}
     save_figure(designs_figure(quantity, designs, status, f"{front.cfg.name}: the designs along the front",
                                labels["quantity"], jumps_to(front)), out / "designs.png")
