@@ -39,12 +39,13 @@ def solve_frame_command(cfg, args, out_dir, failed) -> int:
         raise BadInput(f"{cfg.source}: design: a solve needs a design section (objective, variables)")
     space = check_design(cfg)                      # bad bounds refused before any work
     report = ("report.html", "report.md", "sensitivity.csv", "report_frame_sensitivity.png") if args.report else ()
-    out = out_dir(args, cfg.name, files=("result.json", "curves.csv", "sweet_spot.png") + report)
+    out = out_dir(args, cfg.name, files=("result.json", "curves.csv", "sweet_spot.png", "recipe.md", "customised.yaml")
+                  + report)
     with run_lock(out):
         result = solve_frame(cfg, space)
         record = write_frame_solve(cfg, result, out)
         print("\n".join(frame_solve_lines(record)))
-        print(f"wrote {out}/result.json, curves.csv, sweet_spot.png")
+        print(f"wrote {out}/{', '.join(record['written'])}")
         if args.report:
             from ..report.frame_report import write_frame_report
             write_frame_report(cfg, out, result, record, log=lambda m: print(f"  {m}"))

@@ -139,5 +139,6 @@ def frame_front(cfg: Config, log=print, space=None) -> Front:
     finite_difference_slopes(points)
     base = space.base
     base_worst = float(np.max(measures(run_frame(base, space.zone(), cfg.params.v0)).vibration))
-    return Front(cfg, bound, record, better, points, base_worst, bench_numbers(base)[name], OBJECTIVE_UNIT,
+    at_base = {**bench_numbers(base), "lead_total_g": 0.0}   # the baseline carries none of the design's lead
+    return Front(cfg, bound, record, better, points, base_worst, at_base[name], OBJECTIVE_UNIT,
                  FRAME_CONSTRAINTS[name], time.perf_counter() - t0)

@@ -4,7 +4,9 @@ IPOPT (limited-memory Hessian: the gradients are CVODES' exact forward sensitivi
 derivatives would double the cost) on the NLP of :mod:`.frame_nlp`, the variables scaled to
 [0, 1] over their bounds. The optimum is then rebuilt as a frame with its own modes and
 simulated at the zone's points by the same runs as ``sweep``: the verified worst vibration is
-the result, the NLP's value beside it (their gap is the reduced basis' error).
+the result, the NLP's value beside it (their gap is the reduced basis' error). With lead among
+the variables the optimum is also put on the bench's steps and verified again
+(:mod:`.frame_recipe`).
 """
 
 from __future__ import annotations
@@ -17,12 +19,14 @@ import numpy as np
 
 from ..analysis.frame_measures import measures
 from ..analysis.frame_study import frame_of
+from ..config.customise import lead_positions
 from ..config.schema import Config
 from ..errors import BadInput
 from ..model.frame.model import FrameModel
 from ..simulation.frame_runs import run_frame
 from ..simulation.numeric import native_call
 from .frame_nlp import DENSITY_FLOOR, FrameSpace
+from .frame_recipe import FrameRecipe, bench_constraints, make_frame_recipe
 
 #: How far inside a written bound the NLP aims, relative to the bound: the verification checks the
 #: bound as written, and IPOPT's own tolerance would land an active bound on either side of it.
@@ -70,12 +74,14 @@ class FrameSolveResult:
     constraints: dict
     model: FrameModel
     zone: np.ndarray
+    recipe: FrameRecipe | None = None
 
 
 def bench_numbers(model: FrameModel) -> dict:
-    """Swingweight [kg cm²], balance [cm] and RA of a frame."""
+    """Swingweight [kg cm²], balance [cm], mass [g] and RA of a frame."""
     p = model.mass_properties()
-    return {"swingweight_kgcm2": p["swingweight"] * 1e4, "balance_cm": p["balance"] * 100, "ra": model.ra()}
+    return {"swingweight_kgcm2": p["swingweight"] * 1e4, "balance_cm": p["balance"] * 100, "mass_g": p["mass"] * 1e3,
+            "ra": model.ra()}
 
 
 def check_baseline(space: FrameSpace) -> dict:
@@ -83,7 +89,7 @@ def check_baseline(space: FrameSpace) -> dict:
     base = space.point({})
     values = {"stiffness_handle": base.factors[0], "stiffness_throat": base.factors[1],
               "stiffness_head": base.factors[2], "mass_tilt": base.tilt, "mass_ends": base.ends,
-              "string_tension_lb": base.tension_lb}
+              "string_tension_lb": base.tension_lb, **{n: 0.0 for n in space.lead_at}}
     for name, (lo, hi) in space.design.variables.items():
         if not lo <= values[name] <= hi:
             raise BadInput(f"design.variables.{name}: the baseline's {values[name]:.4g} lies outside "
@@ -198,8 +204,7 @@ def build_frame_problem(cfg: Config, space: FrameSpace) -> FrameProblem:
     t = ca.MX.sym("t")
     values = space.values_of(z)
     g = [t - q.T / q0]
-    rigid = space.rigid_numbers(values)
-    bench = {"swingweight_kgcm2": rigid["swingweight"] * 1e4, "balance_cm": rigid["balance"] * 100}
+    bench = bench_constraints(space, values)
     rows = {}
     for name in design.constraints:
         rows[name] = q.shape[1] + len(rows)
@@ -229,7 +234,9 @@ def run_frame_problem(problem: FrameProblem, constraints: dict, start: FrameRun 
     stats = solver.stats()
     x = np.array(res["x"]).ravel()
     lo, hi = problem.lo, problem.hi
-    optimum = {name: float(lo[i] + (hi[i] - lo[i]) * x[i]) for i, name in enumerate(problem.space.names)}
+    # IPOPT relaxes its bounds by 1e-8 internally: no lead of -5e-8 g, no factor a hair outside its bound
+    u = np.clip(x[:n], 0.0, 1.0)
+    optimum = {name: float(lo[i] + (hi[i] - lo[i]) * u[i]) for i, name in enumerate(problem.space.names)}
     return FrameRun(stats.get("return_status", "unknown"), int(stats.get("iter_count", 0)), seconds, optimum,
                     float(res["f"]), x, np.array(res["lam_g"]).ravel(), np.array(res["lam_x"]).ravel())
 
@@ -245,7 +252,7 @@ def verify_design(space: FrameSpace, optimum: dict, constraints: dict, v0: float
     """
     model = space.model_at(optimum)
     worst = float(np.max(measures(run_frame(model, space.zone(), v0)).vibration))
-    numbers = bench_numbers(model)
+    numbers = {**bench_numbers(model), "lead_total_g": float(sum(optimum.get(n, 0.0) for n in space.lead_at))}
     held = {name: (numbers[name], a, b, bool(a <= numbers[name] <= b)) for name, (a, b) in constraints.items()}
     return worst, held, model
 
@@ -264,5 +271,11 @@ def solve_frame(cfg: Config, space: FrameSpace | None = None) -> FrameSolveResul
     before = float(np.max(measures(run_frame(space.base, space.zone(), v0)).vibration))
     solved = run.solved and all(c[3] for c in constraints.values())
     status = ("optimal" if run.ipopt_status == "Solve_Succeeded" else "acceptable") if solved else "failed"
+    recipe = None
+    if space.lead_at:
+        labels = {name: where.label for name, where in lead_positions(cfg.racket).items()}
+        recipe = make_frame_recipe(space, run.optimum, labels,
+                                   lambda values: verify_design(space, values, design.constraints, v0))
     return FrameSolveResult(status, run.ipopt_status, run.iterations, run.seconds, space.names, check_baseline(space),
-                            run.optimum, problem.worst_rms(run.t), worst, before, constraints, model, space.zone())
+                            run.optimum, problem.worst_rms(run.t), worst, before, constraints, model, space.zone(),
+                            recipe)
