@@ -52,5 +52,8 @@ def solve_frame_command(cfg, args, out_dir, failed) -> int:
             print(f"wrote {out}/report.html, report.md, sensitivity.csv, report_frame_sensitivity.png")
     if record["status"] == "failed":
         return failed(f"solve failed: IPOPT {record['ipopt_status']}, or a constraint does not hold as written")
+    recipe = record.get("recipe") or {}
+    if recipe and not recipe.get("usable", True):  # as on the lumped model: nothing to build, nothing to act on
+        return failed(f"solve optimal, but there is no recipe to build: {recipe.get('not_usable_because')}")
     return EXIT_OK
 
