@@ -319,7 +319,7 @@ def test_fuzz_match_flags_are_refused_at_once_or_reach_the_run_in_range(tmp_path
         return mock.Mock(status="matched")
 
     t0 = time.perf_counter()
-    with mock.patch("racketopt.optimize.match_outputs.match_and_write", run):
+    with mock.patch("racketopt.report.match.match_and_write", run):
         try:
             code = main(argv)
         except SystemExit as exc:  # argparse: a value that is not a number

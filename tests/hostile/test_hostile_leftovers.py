@@ -149,7 +149,7 @@ def test_ctrl_c_in_a_fit_writes_fit_json_interrupted(tmp_path, capsys, monkeypat
 def test_ctrl_c_in_a_match_writes_match_json_interrupted(tmp_path, capsys, monkeypatch, one_line):
     import json
 
-    import racketopt.optimize.match_outputs as match_outputs
+    import racketopt.report.match as match_outputs
     from racketopt.cli import main
 
     def stopped(*args, **kwargs):

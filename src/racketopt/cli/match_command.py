@@ -52,7 +52,7 @@ def run_match(args, load, out_dir, failed, files) -> int:
     ``load``, ``out_dir`` and ``failed`` are the command line's config loader, output-folder check
     and exit-3 reporter; ``files`` the names the command writes.
     """
-    from ..optimize.match_outputs import match_and_write
+    from ..report.match import match_and_write
 
     targets = _match_targets(args)
     if args.target is None and not targets:
@@ -85,7 +85,7 @@ def run_match(args, load, out_dir, failed, files) -> int:
         if not lo <= value <= hi:
             why = "the most lead per position of a design" if name == "--max-g" else "what a bench can use"
             raise BadInput(f"{name}: must be {lo:g} to {hi:g} (got {value:g}): {why}")
-    from ..optimize.match import check_positions
+    from ..customise.match import check_positions
 
     check_positions(target, positions)
     out = out_dir(args, f"{target.name}_matched", files=files)

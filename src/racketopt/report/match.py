@@ -17,9 +17,9 @@ from ..config.derived import config_text, derived_config
 from ..errors import Interrupted
 from ..io.files import write_json, write_text
 from ..io.record import provenance
-from .frame_match import frame_effect, matched_frame_config
-from .match import MATCHED, MISS_DIGITS, UNITS, Match, match, miss_words
-from .recipe_text import caveat_notes, instructions, notes, spec_table, spots_table
+from ..customise.frame_match import frame_effect, matched_frame_config
+from ..customise.match import MATCHED, MISS_DIGITS, UNITS, Match, match, miss_words
+from ..optimize.recipe_text import caveat_notes, instructions, notes, spec_table, spots_table
 
 
 def _lead_items(result: Match, target, grams: dict | None = None) -> list[dict]:

@@ -12,7 +12,7 @@ from __future__ import annotations
 from ..analysis.frame_study import frame_of, strung_face, sweep_model
 from ..config.derived import with_lead
 from ..config.schema import Config, from_dict
-from .frame_outputs import sheet_numbers
+from ..optimize.frame_outputs import sheet_numbers
 
 
 def frame_sheet(cfg: Config) -> dict:

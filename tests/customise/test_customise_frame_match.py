@@ -8,8 +8,8 @@ import pytest
 from racketopt.analysis.frame_study import frame_of, strung_face, sweep_model
 from racketopt.config.customise import lead_positions
 from racketopt.model.frame.model import build_frame, sheet_of
-from racketopt.optimize.frame_match import frame_effect, matched_frame_config
-from racketopt.optimize.match import match
+from racketopt.customise.frame_match import frame_effect, matched_frame_config
+from racketopt.customise.match import match
 
 SMALL = {"model.frame.elements": 16, "model.frame.window_ms": 20, "model.frame.samples": 120}
 ASKED = {"mass_g": 328.0, "balance_cm": 32.6, "swingweight_kgcm2": 330.0}
@@ -71,7 +71,7 @@ def test_match_writes_the_frame_before_and_after_and_a_frame_config_with_the_lea
     import json
 
     from racketopt.config.schema import load
-    from racketopt.optimize.match_outputs import match_and_write
+    from racketopt.report.match import match_and_write
 
     lines = []
     result = match_and_write(ASKED, frame_target, tmp_path, ("12_oclock", "3_9_oclock", "handle"), 20.0,

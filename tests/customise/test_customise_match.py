@@ -16,7 +16,7 @@ from racketopt.cli import main
 from racketopt.config import load
 from racketopt.config.customise import standard_positions
 from racketopt.config.racket import mass_properties
-from racketopt.optimize.match import DEFAULT_POSITIONS, TOLERANCES, match
+from racketopt.customise.match import DEFAULT_POSITIONS, TOLERANCES, match
 
 ROOT = Path(__file__).resolve().parents[2]
 RACKETS = ROOT / "configs" / "rackets"

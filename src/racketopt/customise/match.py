@@ -28,9 +28,9 @@ from ..config.params import Params
 from ..config.racket import mass_properties
 from ..config.spec_quantities import spec_quantity
 from ..errors import BadInput
+from ..optimize.rounding import grid_match
 from ..simulation.numeric import native_call
 from .reach import explain
-from .rounding import grid_match
 
 #: The numbers a match reproduces, and the default tolerances (bench precision).
 MATCHED = ("mass_g", "balance_cm", "swingweight_kgcm2")
@@ -67,7 +67,7 @@ class Match:
         ``misses`` (the sum of |miss| / tolerance) of that recipe and ``misses_now`` of this
         one; None when the cap already allows every position.
     unreachable : dict
-        :func:`racketopt.optimize.reach.explain` when the status is ``infeasible``: why, in
+        :func:`racketopt.customise.reach.explain` when the status is ``infeasible``: why, in
         bench terms, and what is reachable; empty lists otherwise.
     """
 
