@@ -75,7 +75,8 @@ FRAME_STUDY_OUTPUTS: dict[str, str] = {
     "max_e_apparent": "", "node_from_tip_cm": "cm", "percussion_centre_from_tip_cm": "cm", "e_apparent_centre": "",
     "sweep_points": "", "sweet_spots_message": "",
     "solve_status": "", "ipopt_status": "", "objective_baseline": "m/s", "objective_optimum": "m/s",
-    "objective_nlp": "m/s", "violated": "", "iterations": "", "solver_wall_time_s": "s", "wall_time_s": "s",
+    "objective_nlp": "m/s", "violated": "", "recipe_lead_total_g": "g", "recipe_objective": "m/s",
+    "recipe_violated": "", "iterations": "", "solver_wall_time_s": "s", "wall_time_s": "s",
 }
 
 #: Measured quantities of a calibration.

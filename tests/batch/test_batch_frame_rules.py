@@ -18,9 +18,11 @@ PAPER = ROOT / "configs" / "paper_baseline.yaml"
 def test_a_frame_base_takes_the_bench_keys_and_the_lumped_base_does_not():
     for name in ("racket.string_tension_lb", "racket.spec.ra", "racket.spec.frequency_hz", "racket.head_size_in2",
                  "racket.spec.swingweight_kgcm2", "model.frame.stiffness_factors.throat", "model.frame.damping_ratio",
-                 "model.frame.hand", "simulation.from_tip_cm", "design.variables.string_tension_lb"):
+                 "model.frame.hand", "simulation.from_tip_cm", "design.variables.string_tension_lb",
+                 "racket.lead_g.12_oclock", "design.variables.lead_g.handle"):
         assert resolve_factor(name, "frame") == name
-        assert resolve_factor(name + "x", "frame") is None              # a misspelt key names no factor
+        if "lead_g" not in name:  # a lead position's name is the config's to check (unknown_lead_place below)
+            assert resolve_factor(name + "x", "frame") is None          # a misspelt key names no factor
     assert resolve_factor("v0", "frame") == "model.params.v0"
     for name in ("k1", "model.params.k1", "simulation.p", "racket.ball_stiffness", "model.kind", "sweep.level"):
         assert resolve_factor(name, "frame") is None
@@ -48,6 +50,8 @@ BAD = {  # body after "run: RUN", the line, the study key, a piece of the messag
                         "200]\n", 8, "design.grid.racket.head_size_in2[1]", "reaches below the hand"),
     "bounds_off_the_baseline": ("solve", "design:\n  grid:\n    design.variables.string_tension_lb: [[40, 50]]\n", 6,
                                 "design.grid.design.variables.string_tension_lb[0]", "lies outside [40, 50]"),
+    "unknown_lead_place": ("sweep", "design:\n  grid:\n    racket.lead_g.tip_top: [2.0]\n", 6,
+                           "design.grid.racket.lead_g.tip_top[0]", "unknown lead position"),
     "bad_value": ("sweep", "design:\n  grid:\n    racket.spec.ra: [71, 95]\n", 6, "design.grid.racket.spec.ra[1]",
                   "30 to 90"),
 }

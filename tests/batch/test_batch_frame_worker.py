@@ -166,3 +166,22 @@ outputs: [vibration_sweet_spot_from_tip_cm, node_from_tip_cm]
     rows = list(csv.DictReader(open(tmp_path / "out" / "results.csv", newline="")))
     assert {"vibration_sweet_spot_from_tip_cm", "node_from_tip_cm", "sweet_spots_message"} <= set(rows[0])
     assert "shock_sweet_spot_from_tip_cm" not in rows[0]
+
+
+def test_lead_as_a_factor_moves_the_centre_of_percussion_as_the_parallel_axis_theorem_says(tmp_path):
+    from racketopt.config.customise import lead_positions
+
+    base = ro.load_config(FRAME_BASE)
+    study = batch.make_study(base, "sweep", {"grid": {"racket.lead_g.12_oclock": [0.0, 6.0]}},
+                             changes={**COARSE, "sweep.points": 5}, name="lead")
+    result = _run(study, tmp_path)
+    at = lead_positions(base.racket)["12_oclock"].from_butt            # [m from the butt]
+    length_cm = base.racket.geometry.length * 100
+    for case, got in zip(study.cases, result.cases):
+        g = case.inputs["racket.lead_g.12_oclock"]                     # lead at the tip: mass, balance, swingweight
+        m = 318 + g
+        balance = (318 * 32.99 + g * at * 100) / m
+        sw = 320 + g / 1e3 * (at - 0.10) ** 2 * 1e4
+        assert got.outputs["percussion_centre_from_tip_cm"] == pytest.approx(
+            _percussion_from_tip_cm(m, balance, sw, length_cm), abs=2e-3)
+    assert json.loads((tmp_path / "out" / "study.json").read_text())["units"]["racket.lead_g.12_oclock"] == "g"

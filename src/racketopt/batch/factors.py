@@ -123,6 +123,8 @@ def factor_unit(key: str) -> str:
     units for the racket section, ``model.frame`` and positions in cm from the tip."""
     parts = key.split(".")
     last = parts[-1]
+    if "lead_g" in parts[:-1] or last in ("lead_g", "lead_total_g"):
+        return "g"
     if parts[0] == "racket" or parts[:2] == ["model", "frame"] or last in ("from_tip_cm", "zone_from_tip_cm"):
         return BENCH_UNITS.get(last, "")
     if parts[0] == "design" and last in BENCH_UNITS:

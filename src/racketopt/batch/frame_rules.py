@@ -2,9 +2,9 @@
 
 A frame is built from its racket's spec sheet (docs/frame.md), so its factors are the bench's:
 
-- ``racket.string_tension_lb``, ``racket.head_size_in2``, ``racket.length_cm``, ``racket.pattern``
-  and the sheet's ``racket.spec.<key>`` (``mass_g``, ``balance_cm``, ``points_head_light``,
-  ``swingweight_kgcm2``, ``ra``, ``frequency_hz``);
+- ``racket.string_tension_lb``, ``racket.head_size_in2``, ``racket.length_cm``, ``racket.pattern``,
+  the sheet's ``racket.spec.<key>`` (``mass_g``, ``balance_cm``, ``points_head_light``,
+  ``swingweight_kgcm2``, ``ra``, ``frequency_hz``) and lead, ``racket.lead_g.<position>`` [g];
 - ``model.params.v0`` (bare ``v0``), the ball speed [m/s]; no other ``model.params`` key (the
   lumped model's);
 - ``model.frame.<key>`` and ``model.frame.stiffness_factors.<region>``;
@@ -12,12 +12,14 @@ A frame is built from its racket's spec sheet (docs/frame.md), so its factors ar
   centre of the strings); ``sweep.points``, the points of each case's sweep over the strung face
   (default 81, as ``racketopt sweep``);
 - the frame design's ``design.objective.{zone_from_tip_cm, points}``, ``design.variables.<name>``,
-  ``design.constraints.<name>``, ``design.solver.{max_iter, tol}``.
+  ``design.variables.lead_g.<position>``, ``design.constraints.<name>``, ``design.solver.{max_iter, tol}``.
 
 Output names and units: :data:`racketopt.units.FRAME_STUDY_OUTPUTS`.
 """
 
 from __future__ import annotations
+
+import re
 
 from ..config import Config
 from ..config.frame_design import FRAME_CONSTRAINTS, FRAME_VARIABLES
@@ -36,6 +38,8 @@ FRAME_FACTOR_KEYS = frozenset(
     + [f"model.frame.{k}" for k in FRAME_KEYS] + [f"model.frame.stiffness_factors.{r}" for r in REGIONS]
     + ["design.objective.zone_from_tip_cm", "design.objective.points", "design.solver.max_iter", "design.solver.tol"]
     + [f"design.variables.{k}" for k in FRAME_VARIABLES] + [f"design.constraints.{k}" for k in FRAME_CONSTRAINTS])
+#: Keys whose last part names a lead position (``racket.lead_g.12_oclock``: the config checks the name).
+LEAD_KEYS = re.compile(r"^(racket\.lead_g|design\.variables\.lead_g)\.[a-z0-9_]{1,40}$")
 
 #: Outputs each kind of run records on a frame base (``optimum_<variable>`` and ``constraint_<name>``
 #: are families).
@@ -46,7 +50,8 @@ FRAME_OUTPUTS = {
               "min_handle_vibration_rms_m_s", "min_shock_m_s2", "max_e_apparent", "node_from_tip_cm",
               "percussion_centre_from_tip_cm", "e_apparent_centre", "sweep_points", "sweet_spots_message"),
     "solve": ("solve_status", "ipopt_status", "objective_baseline", "objective_optimum", "objective_nlp",
-              "optimum", "constraint", "violated", "iterations", "solver_wall_time_s"),
+              "optimum", "constraint", "violated", "recipe_lead_total_g", "recipe_objective", "recipe_violated",
+              "iterations", "solver_wall_time_s"),
 }
 FRAME_FAMILIES = {"solve": ("optimum_", "constraint_")}
 
@@ -64,7 +69,7 @@ def resolve_frame_factor(name: str) -> str | None:
     if not isinstance(name, str) or not name:
         return None
     key = "model.params.v0" if name == "v0" else name
-    return key if key in FRAME_FACTOR_KEYS else None
+    return key if key in FRAME_FACTOR_KEYS or LEAD_KEYS.match(key) else None
 
 
 def frame_factor_problem(name) -> str:
@@ -77,7 +82,8 @@ def frame_factor_problem(name) -> str:
     else:
         why = "a frame base does not take it"
     return (f"unknown factor {name!r} of a frame base (model.kind: frame): {why}; its factors are racket."
-            f"{{{', '.join(RACKET_FACTORS)}}}, racket.spec.{{{', '.join(SPEC_KEYS)}}}, v0, model.frame.<key>, "
+            f"{{{', '.join(RACKET_FACTORS)}}}, racket.spec.{{{', '.join(SPEC_KEYS)}}}, racket.lead_g.<position>, v0, "
+            "model.frame.<key>, "
             "model.frame.stiffness_factors.<region>, simulation.from_tip_cm, sweep.points and the frame "
             "design's design.<section>.<key>")
 

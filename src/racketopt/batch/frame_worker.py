@@ -76,13 +76,18 @@ def frame_sweep_outputs(cfg: Config) -> dict:
 
 def frame_solve_outputs(cfg: Config) -> dict:
     """One frame design solve's outputs: status, worst vibration [m/s], variables and constraints (bench units);
-    ``violated`` names the constraints that do not hold as written at the verified optimum."""
+    ``violated`` names the constraints that do not hold as written at the verified optimum. With lead among the
+    variables also the bench recipe's lead [g], worst vibration [m/s] and the constraints it breaks."""
     r = solve_frame(cfg)
     out = {"solve_status": r.status, "ipopt_status": r.ipopt_status, "objective_baseline": r.worst_baseline,
            "objective_optimum": r.worst_verified, "objective_nlp": r.worst_nlp}
     out.update({f"optimum_{n}": r.optimum[n] for n in r.names})
     out.update({f"constraint_{n}": c[0] for n, c in r.constraints.items()})
     out["violated"] = ", ".join(n for n, c in r.constraints.items() if not c[3])
+    if r.recipe is not None:  # lead among the variables: the optimum on the bench's steps, verified again
+        out["recipe_lead_total_g"] = r.recipe.lead_total_g
+        out["recipe_objective"] = r.recipe.worst_verified
+        out["recipe_violated"] = ", ".join(n for n, c in r.recipe.constraints.items() if not c[3])
     out["iterations"], out["solver_wall_time_s"] = r.iterations, r.seconds
     return out
 

@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from ..config.caveats import quantity_caveat
-from ..config.frame_design import FRAME_VARIABLES
+from ..config.customise import LEAD_PREFIX
+from ..config.frame_design import FRAME_CONSTRAINTS, FRAME_VARIABLES, frame_variable
 from ..io import provenance, write_json
 from ..units import FRAME_STUDY_OUTPUTS, PARAMETERS, STUDY_OUTPUTS
 from .factors import base_value, factor_unit
@@ -49,10 +50,10 @@ def _frame_record(cfg) -> dict:
 
 
 def _frame_unit(name: str, study: Study) -> str:
-    if name.startswith("optimum_"):
-        return FRAME_VARIABLES.get(name[8:], ("", ""))[1].replace("-", "")
-    if name.startswith("constraint_"):
-        return {"swingweight_kgcm2": "kg cm^2", "balance_cm": "cm"}.get(name[11:], "")  # balance from the butt
+    if name.startswith("optimum_") and (name[8:] in FRAME_VARIABLES or name[8:].startswith(LEAD_PREFIX)):
+        return frame_variable(name[8:])[1].replace("-", "")
+    if name.startswith("constraint_"):  # the balance in cm from the butt; RA in points
+        return FRAME_CONSTRAINTS.get(name[11:], "").replace(" from the butt", "").replace("-", "")
     return FRAME_STUDY_OUTPUTS.get(name, "")
 
 

@@ -95,7 +95,8 @@ def _impact_point(cfg, args) -> float:
 
 
 #: The commands that take a frame config (``model.kind: frame``); the others refuse one (docs/frame.md, section 7).
-FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve", "pareto", "fit", "report", "batch")
+FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve", "pareto", "match", "fit", "report",
+                  "explore", "batch")
 
 
 def lumped_only(cfg, command: str):

@@ -39,17 +39,21 @@ def solve_frame_command(cfg, args, out_dir, failed) -> int:
         raise BadInput(f"{cfg.source}: design: a solve needs a design section (objective, variables)")
     space = check_design(cfg)                      # bad bounds refused before any work
     report = ("report.html", "report.md", "sensitivity.csv", "report_frame_sensitivity.png") if args.report else ()
-    out = out_dir(args, cfg.name, files=("result.json", "curves.csv", "sweet_spot.png") + report)
+    out = out_dir(args, cfg.name, files=("result.json", "curves.csv", "sweet_spot.png", "recipe.md", "customised.yaml")
+                  + report)
     with run_lock(out):
         result = solve_frame(cfg, space)
         record = write_frame_solve(cfg, result, out)
         print("\n".join(frame_solve_lines(record)))
-        print(f"wrote {out}/result.json, curves.csv, sweet_spot.png")
+        print(f"wrote {out}/{', '.join(record['written'])}")
         if args.report:
             from ..report.frame_report import write_frame_report
             write_frame_report(cfg, out, result, record, log=lambda m: print(f"  {m}"))
             print(f"wrote {out}/report.html, report.md, sensitivity.csv, report_frame_sensitivity.png")
     if record["status"] == "failed":
         return failed(f"solve failed: IPOPT {record['ipopt_status']}, or a constraint does not hold as written")
+    recipe = record.get("recipe") or {}
+    if recipe and not recipe.get("usable", True):  # as on the lumped model: nothing to build, nothing to act on
+        return failed(f"solve optimal, but there is no recipe to build: {recipe.get('not_usable_because')}")
     return EXIT_OK
 

@@ -67,7 +67,7 @@ def _options(model: FrameModel) -> dict:
             "disable_internal_warnings": True, "show_eval_warnings": False}
 
 
-@lru_cache(maxsize=16)
+@lru_cache(maxsize=32)
 def _runner(model: FrameModel, samples: int, threads: int, chunk: int = CHUNK) -> ca.Function:
     """``f(phi[n x chunk], v0[1 x chunk]) -> states`` over the first ``samples`` intervals of the grid."""
     dyn = model.dynamics
@@ -130,6 +130,20 @@ def _free_system(model: FrameModel, phi_p: np.ndarray) -> np.ndarray:
     return a
 
 
+def _exp_grid(lam: np.ndarray, dt: float, steps: int) -> np.ndarray:
+    """``exp(lam k dt)`` for ``k = 0 .. steps``, as ``(points, lin, steps + 1)``.
+
+    Each as the product ``exp(lam j b dt) exp(lam i dt)`` with ``k = j b + i``, ``b`` about
+    ``sqrt(steps)``: 2 sqrt(steps) complex exponentials instead of ``steps`` (they were most of the
+    exact solution's time), to rounding the same numbers (a few 1e-14 of their size).
+    """
+    b = int(np.ceil(np.sqrt(steps + 1)))
+    c = -(-(steps + 1) // b)
+    fine = np.exp(lam[:, :, None] * (dt * np.arange(b)))
+    coarse = np.exp(lam[:, :, None] * (dt * b * np.arange(c)))
+    return (coarse[:, :, :, None] * fine[:, :, None, :]).reshape(*lam.shape, c * b)[:, :, :steps + 1]
+
+
 def _propagate(model: FrameModel, phi: np.ndarray, start: np.ndarray, steps: int) -> np.ndarray:
     """The exact solution after the ball has left: states ``(points, states, steps + 1)`` from ``start``.
 
@@ -148,8 +162,10 @@ def _propagate(model: FrameModel, phi: np.ndarray, start: np.ndarray, steps: int
     if model.grip is not None:
         lam, vec = np.linalg.eig(systems)
         coef = np.linalg.solve(vec, y0[:, :, None].astype(complex))[:, :, 0]       # (points, lin)
-        times = dt * np.arange(steps + 1)
-        y[:] = np.einsum("pij,pj,pjs->pis", vec, coef, np.exp(lam[:, :, None] * times)).real
+        # Re((V diag(c)) exp(L t)) as two real batched products: the three-operand einsum took 4 ms a
+        # point, a complex product as long again where OpenBLAS threads it on a busy machine
+        weights, waves = vec * coef[:, None, :], _exp_grid(lam, dt, steps)
+        y[:] = np.matmul(weights.real, waves.real) - np.matmul(weights.imag, waves.imag)
     else:
         step = expm(systems * dt)
         y[:, :, 0] = y0

@@ -9,12 +9,14 @@ parallel-axis theorem's exactly.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
 
+from ...config.customise import lead_positions
 from ...config.frame_section import FrameSetup
 from ...config.racket import face_centre_from_tip, string_bed_stiffness
 from ...errors import ParameterError
@@ -69,12 +71,14 @@ class FrameSheet:
 
 
 def sheet_of(cfg) -> FrameSheet:
-    """The frame sheet of a config with a racket spec sheet."""
+    """The frame sheet of a config with a racket spec sheet, its ``racket.lead_g`` as point masses."""
     r = cfg.racket
     s = r.spec
+    places = lead_positions(r)
+    lead = tuple((grams / 1e3, places[name].from_butt) for name, grams in r.lead_g if grams > 0)
     return FrameSheet(r.geometry.length, s.mass_g / 1e3, s.balance_cm / 100, s.swingweight_kgcm2 / 1e4,
                       None if s.ra is not None else s.frequency_hz, s.ra, s.tension_lb, s.head_size_in2, s.mains,
-                      s.crosses)
+                      s.crosses, lead)
 
 
 def stiffness_scale_for_ra(shape: FrameShape, ra: float, elements: int, point_masses=(),
@@ -185,6 +189,12 @@ class FrameModel:
         displacement. The frame is the strung one at rest (the bed's mass riding at the centre
         of the strings), as for the free frequencies beside them.
         """
+        lam, _ = self._held_eigen()
+        wn = np.abs(lam)
+        return wn / (2 * np.pi), -lam.real / wn
+
+    def _held_eigen(self) -> tuple[np.ndarray, np.ndarray]:
+        """The hand-held bending modes' eigenvalues (ascending in ``|lambda|``) and modal vectors ``(n, modes)``."""
         dyn = build_dynamics(self.modes, self.setup.damping_ratio, self.grip, HAND_POINT, self.ball, self.bed)
         n = dyn.n
         a = np.block([[np.zeros((n, n)), np.eye(n)], [-dyn.stiffness, -dyn.damping]])
@@ -193,10 +203,38 @@ class FrameModel:
         lam, vec = lam[up], vec[:n, up]
         bending = np.sum(np.abs(vec[2:]) ** 2, axis=0) / np.sum(np.abs(vec) ** 2, axis=0)
         keep = bending > 0.5
-        lam = lam[keep]
-        wn = np.abs(lam)
-        order = np.argsort(wn)
-        return wn[order] / (2 * np.pi), -lam.real[order] / wn[order]
+        lam, vec = lam[keep], vec[:, keep]
+        order = np.argsort(np.abs(lam))
+        return lam[order], vec[:, order]
+
+    def held_mode_shapes(self, x, count: int = 3) -> tuple[np.ndarray, list[np.ndarray]]:
+        """The first ``count`` hand-held bending modes along the frame: shapes at ``x`` [m from the butt]
+        ``(count, len(x))`` and each one's nodes [m from the butt].
+
+        A damped mode's shape is complex (the hand's dashpot puts the frame's parts out of phase):
+        shown is its real part once the mode is turned so that its largest displacement over
+        ``x`` is real and positive, normalised to 1 there; the nodes are that curve's sign changes
+        (linear between the points of ``x``). Frequencies and damping: :meth:`held_modes`. A free
+        racket's (no hand) are its free modes.
+        """
+        x = np.asarray(x, dtype=float)
+        _, vec = self._held_eigen()
+        waves = self.modes.at(x) @ vec[:, :count]                      # (points, modes), complex
+        top = waves[np.argmax(np.abs(waves), axis=0), np.arange(waves.shape[1])]
+        shapes = (waves * (np.abs(top) / top)).real.T
+        shapes = shapes / np.abs(shapes).max(axis=1, keepdims=True)
+        return shapes, [crossings(x, w) for w in shapes]
+
+
+def crossings(x: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Where the sampled curve ``w(x)`` changes sign, linear between its samples (a mode shape's nodes).
+
+    On samples ``h`` apart the error is about ``h² |w''| / (8 |w'|)``: under 0.02 mm for a racket's
+    first three modes on a 5 mm grid (:meth:`.modes.FreeModes.nodes` bisects to 1e-9 m, at 60
+    evaluations a node).
+    """
+    i = np.flatnonzero(np.sign(w[:-1]) * np.sign(w[1:]) < 0)
+    return x[i] + (x[i + 1] - x[i]) * w[i] / (w[i] - w[i + 1])
 
 
 def build_frame(sheet: FrameSheet, setup: FrameSetup, ball: BallLaw = BALL,
@@ -210,8 +248,7 @@ def build_frame(sheet: FrameSheet, setup: FrameSetup, ball: BallLaw = BALL,
     ParameterError
         When the sheet needs a negative density, or its RA cannot be read by any frame.
     """
-    bed_linear = string_bed_stiffness(sheet.tension_lb, sheet.head_size_in2, sheet.mains, sheet.crosses)
-    bed = bed_of(bed_linear, cubic_for(sheet.head_size_in2, sheet.mains, sheet.crosses), sheet.head_size_in2)
+    bed = bed_of_sheet(sheet)
     masses = ((bed.mass, sheet.face_centre),) + tuple(sheet.lead)
     # the sheet describes the racket without the lead: fit the beam to it, then add the lead
     try:
@@ -226,3 +263,32 @@ def build_frame(sheet: FrameSheet, setup: FrameSetup, ball: BallLaw = BALL,
     if not (math.isfinite(scale) and scale > 0):
         raise ParameterError("ra", "no frame stiffness reproduces this sheet")
     return FrameModel(sheet, setup, with_scale(shape, scale), bed, ball)
+
+
+def bed_of_sheet(sheet: FrameSheet) -> Bed:
+    """The string bed of a sheet: its tension, head size and pattern."""
+    linear = string_bed_stiffness(sheet.tension_lb, sheet.head_size_in2, sheet.mains, sheet.crosses)
+    return bed_of(linear, cubic_for(sheet.head_size_in2, sheet.mains, sheet.crosses), sheet.head_size_in2)
+
+
+#: What a frame keeps when it is strung again: none of it depends on the tension.
+TENSION_FREE = ("point_masses", "beam", "frame_beam", "modes", "impact_modes")
+
+
+def restrung(model: FrameModel, tension_lb: float) -> FrameModel:
+    """``build_frame`` of the model's sheet at another tension [lb], without fitting and solving it again.
+
+    The tension sets the bed's spring and dashpot; the bed's mass is the strings' (by the head's
+    area, :func:`.ball.bed_mass`), so the fitted distributions, the beam, its free modes and its RA
+    do not depend on it: they are carried over (the same objects; the explorer's tension knob
+    spared the fit, two eigenproblems and the RA test), the bed and the impact equations are new.
+    """
+    sheet = dataclasses.replace(model.sheet, tension_lb=tension_lb)
+    bed = bed_of_sheet(sheet)
+    if bed.mass != model.bed.mass:                  # (never: but then the frame must be fitted again)
+        return build_frame(sheet, model.setup, model.ball)
+    new = FrameModel(sheet, model.setup, model.shape, bed, model.ball)
+    for name in TENSION_FREE:
+        if name in model.__dict__:
+            new.__dict__[name] = model.__dict__[name]
+    return new

@@ -23,14 +23,14 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..config.customise import LEAD_PREFIX, customised, lead_positions, params_of_design
+from ..config.customise import LEAD_PREFIX, customised, lead_positions, params_of_design, with_configured_lead
 from ..config.params import Params
 from ..config.racket import mass_properties
 from ..config.spec_quantities import spec_quantity
 from ..errors import BadInput
+from ..optimize.rounding import grid_match
 from ..simulation.numeric import native_call
 from .reach import explain
-from .rounding import grid_match
 
 #: The numbers a match reproduces, and the default tolerances (bench precision).
 MATCHED = ("mass_g", "balance_cm", "swingweight_kgcm2")
@@ -67,7 +67,7 @@ class Match:
         ``misses`` (the sum of |miss| / tolerance) of that recipe and ``misses_now`` of this
         one; None when the cap already allows every position.
     unreachable : dict
-        :func:`racketopt.optimize.reach.explain` when the status is ``infeasible``: why, in
+        :func:`racketopt.customise.reach.explain` when the status is ``infeasible``: why, in
         bench terms, and what is reachable; empty lists otherwise.
     """
 
@@ -189,11 +189,17 @@ def match(reference, target, positions=DEFAULT_POSITIONS, max_g: float = 20.0, t
     max_places : int, optional
         Most positions that get lead (default 3; None: any number).
 
+    A frame config's own lead (``racket.lead_g``) is part of its numbers, reference and target
+    alike (:func:`racketopt.config.customise.with_configured_lead`); the recipe is added to it.
+
     Raises
     ------
     BadInput
         On an unknown position, too many positions or a cap below one place (before any work).
     """
+    target = with_configured_lead(target)
+    if not isinstance(reference, dict):
+        reference = with_configured_lead(reference)
     tol = {**TOLERANCES, **(tolerances or {})}
     names = check_positions(target, positions)
     known = lead_positions(target.racket)
