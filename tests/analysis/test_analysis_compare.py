@@ -106,3 +106,37 @@ def test_a_config_without_a_racket_section_is_refused_before_any_work(paper_conf
     with pytest.raises(BadInput):
         check_rackets([])
     assert check_rackets([small(), small()]) == ["stiff", "stiff #2"]
+
+
+SPREAD = "hits: {relative_to: face_centre, from_tip_cm: {mean: -1, sd: 3}, ball_speed: {mean: 25, sd: 3}}"
+
+
+def test_the_lumped_node_values_are_the_three_pass_numbers(two_rackets):
+    """The single window run per ball speed gives the numbers of the three per-criterion functions (the path
+    compare took before): the same integrations, to the last digit."""
+    from racketopt.analysis.compare import hit_rules, node_values
+
+    cfg = two_rackets[0]
+    (rule,) = hit_rules([cfg], loads_hits(SPREAD), points=9)
+    values = node_values(cfg, rule)
+    for j, v0 in enumerate(rule.speed.nodes):
+        params = cfg.params.replace(v0=float(v0))
+        for kind, direct in DIRECT.items():
+            want = direct(params, rule.p, cfg.spec, cfg.settings)
+            assert np.allclose(values[kind][j], want, rtol=1e-12, atol=0), (kind, v0)
+
+
+def test_the_lumped_compare_integrates_twice_per_ball_speed_not_three_times(two_rackets, monkeypatch):
+    """Vibration and shock share one run over the window; the rebound speed is its own (unilateral, unsmoothed
+    contact over the whole run)."""
+    from racketopt.analysis import sweetspot, sweetspots
+    from racketopt.analysis.compare import hit_rules, node_values
+
+    runs = []
+    for module, name in ((sweetspots, "run_outputs"), (sweetspot, "impact_samples")):
+        real = getattr(module, name)
+        monkeypatch.setattr(module, name, lambda *a, _real=real, _name=name, **k: runs.append(_name) or _real(*a, **k))
+    cfg = two_rackets[0]
+    (rule,) = hit_rules([cfg], loads_hits(SPREAD), points=5)
+    node_values(cfg, rule)
+    assert len(runs) == 2 * rule.speed.nodes.size == 10

@@ -97,3 +97,20 @@ def test_compare_answers_help(capsys):
     assert stop.value.code == 0
     out = capsys.readouterr().out
     assert "RACKET" in out and "--hits" in out and "--mean-cm" in out and "--speed" in out
+
+
+def test_rackets_on_different_models_are_refused(tmp_path, capsys):
+    """A lumped and a frame config side by side: their criteria are different quantities, so one line naming the
+    odd file and how to put them on one model."""
+    on_frame = ROOT / "configs" / "frame_worst_vibration_pure_drive.yaml"
+    err = refused(["compare", FRAME, on_frame, "--speed", "25"], capsys, tmp_path / "out")
+    assert f"{on_frame}: model.kind: frame, but {FRAME} is lumped" in err and "--model frame" in err
+
+
+def test_model_frame_needs_every_racket_to_have_a_spec_sheet(tmp_path, capsys):
+    fitted = tmp_path / "fitted.yaml"
+    data = config_data(None, "fitted", "a fitted model", ModelSpec("reciprocal", "unilateral"), 1e-5, Params())
+    data["racket"] = {"length_cm": 68.58, "head_size_in2": 100}
+    fitted.write_text(yaml.safe_dump(data))
+    err = refused(["compare", FRAME, fitted, "--model", "frame"], capsys, tmp_path / "out")
+    assert str(fitted) in err and "--model" in err

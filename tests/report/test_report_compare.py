@@ -208,3 +208,49 @@ def test_the_comfort_reading_says_which_criterion_to_read_for_what(compared):
     agree = comfort_lines(SimpleNamespace(rackets=rackets, ranks={"vibration": [1, 2], "shock": [1, 2]}))
     assert "they agree here: A" in agree[-1]
     assert differ[0].startswith("read vibration for the buzz") and differ[1].startswith("read hand shock for the jolt")
+
+
+@pytest.fixture(scope="module")
+def compared_on_frame(tmp_path_factory):
+    """The stiff frame and a flexible one, given as lumped spec-sheet configs, compared on the frame model."""
+    base = tmp_path_factory.mktemp("compare_frame")
+    stiff, flexible = base / "stiff_frame.yaml", base / "flexible_frame.yaml"
+    stiff.write_text(FRAME)
+    flexible.write_text(FRAME.replace("stiff_frame", "flexible_frame").replace("ra: 71", "ra: 58"))
+    out = base / "out"
+    code = main(["compare", str(stiff), str(flexible), "--model", "frame", "--mean-cm", "16", "--sd-cm", "3",
+                 "--speed", "25", "--points", "5", "--out", str(out)])
+    assert code == 0
+    return out
+
+
+def test_a_frame_comparison_records_the_model_per_racket_and_carries_no_lumped_caveat(compared, compared_on_frame):
+    data = json.loads((compared_on_frame / "compare.json").read_text())
+    assert data["model"] == "frame"
+    for rec, prov in zip(data["rackets"], data["provenance"]["rackets"]):
+        assert rec["model"] == "frame" and rec["hand"] == "held" and rec["formulation"] is None
+        assert prov["model"]["kind"] == "frame" and prov["model"]["setup"]["hand"] == "held"
+        assert all(rec["criteria"][k]["caveat"] is None for k in ("vibration", "shock", "power"))
+        assert rec["criteria"]["vibration"]["unit"] == "m/s" and rec["criteria"]["power"]["unit"] == "-"
+    assert not any("not validated" in n or "not physical" in n for n in data["notes"])
+    rows = list(csv.DictReader((compared_on_frame / "compare.csv").open()))
+    assert [r["model"] for r in rows] == ["frame", "frame"]
+    assert all(r[f"{stem}_caveat"] == "" for r in rows for stem in ("handle_vibration", "shock", "e_apparent"))
+    assert float(rows[0]["ra"]) > float(rows[1]["ra"])                 # the frames keep their own RA
+    # the same rackets on the lumped model keep their caveats there
+    lumped = json.loads((compared / "compare.json").read_text())
+    assert lumped["model"] == "lumped" and [p["model"]["kind"] for p in lumped["provenance"]["rackets"]] == \
+        ["lumped", "lumped"]
+    assert all(r["criteria"]["vibration"]["caveat"] for r in lumped["rackets"])
+
+
+def test_a_frame_comparison_shows_the_frames_numbers_in_its_words(compared_on_frame, capsys):
+    md = (compared_on_frame / "compare.md").read_text()
+    for words in ("mode 1, free frame [Hz]", "mode 1, hand-held frame [Hz]", "RA (the frame's simulated RA test)",
+                  "string tension [lb]", "string tension [kg]", "node of mode 1 [cm from the tip]",
+                  "least handle vibration", "most power (apparent COR e_A)", "model.kind: frame",
+                  "read vibration for the buzz"):
+        assert words in md, words
+    assert "α" not in md.split("## Notes")[0] and "not validated" not in md
+    for name in ("compare.csv", "compare.md", "compare.json"):
+        assert not re.search(r"\bnan\b|\binf\b", (compared_on_frame / name).read_text(), re.IGNORECASE), name

@@ -99,3 +99,24 @@ def test_numpy_outputs_are_the_casadi_outputs(frame_pure_drive):
 def test_contact_force_never_pulls(frame_pure_drive):
     runs = run_frame(frame_pure_drive, [frame_pure_drive.sheet.length - 0.05], 30.0)
     assert np.min(runs.outputs["contact_force"]) >= 0.0
+
+
+def test_a_ball_speed_per_point_gives_each_point_its_own_run(frame_pure_drive):
+    """One call with a speed per point (a compare's nodes) against one call per (point, speed): the same numbers,
+    each impact being its own integration (CVODES gives the same digits; the outputs of a batch of other size move
+    the 7th digit of the smallest outputs, 2e-7 of the largest); e_A divides by each point's own speed."""
+    from racketopt.analysis.frame_measures import measures
+    xs = frame_pure_drive.sheet.length - np.array([0.12, 0.17, 0.17, 0.25])
+    speeds = np.array([15.0, 20.0, 30.0, 25.0])
+    together = run_frame(frame_pure_drive, xs, speeds)
+    m = measures(together)
+    assert np.array_equal(together.v0, speeds)
+    for i, (x, v) in enumerate(zip(xs, speeds)):
+        alone = run_frame(frame_pure_drive, [x], v)
+        one = measures(alone)
+        for name in alone.outputs:
+            a, b = together.outputs[name][i], alone.outputs[name][0]
+            assert np.max(np.abs(a - b)) <= 1e-6 * np.max(np.abs(b)), name
+        for name in ("vibration", "shock", "e_apparent", "contact_time"):
+            assert getattr(m, name)[i] == pytest.approx(getattr(one, name)[0], rel=1e-6), name
+    assert m.e_apparent[1] != pytest.approx(m.e_apparent[2], rel=1e-3)  # the ball law is not linear in v0

@@ -19,7 +19,7 @@ vertex of the parabola through the extreme sample and its neighbours.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -62,6 +62,10 @@ class ImpactMeasures:
     def of(self, measure: str) -> np.ndarray:
         """The array of one measure by name (``vibration``, ``shock``, ``power``)."""
         return {"vibration": self.vibration, "shock": self.shock, "power": self.e_apparent}[measure]
+
+    def take(self, index) -> ImpactMeasures:
+        """The measures of some of the impacts (``index``: a slice, or indices into the points)."""
+        return ImpactMeasures(*(getattr(self, f.name)[index] for f in fields(self)))
 
 
 def release_times(t: np.ndarray, release_function: np.ndarray) -> np.ndarray:

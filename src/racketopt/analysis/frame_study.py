@@ -79,9 +79,31 @@ def sweep_model(model: FrameModel, face: tuple[float, float], v0: float, points:
                 threads: int = 2) -> FrameSweep:
     """The sweep of a frame over ``face`` [m from the butt] at ``v0`` [m/s]."""
     xs = np.linspace(face[0], face[1], points)
-    m = measures(run_frame(model, xs, v0, threads))
+    return _sweep_of(model, v0, measures(run_frame(model, xs, v0, threads)))
+
+
+def _sweep_of(model: FrameModel, v0: float, m: ImpactMeasures) -> FrameSweep:
     node = model.sheet.length - model.node_from_tip()
     return FrameSweep(model, v0, m, sweet_spots(m), node, model.percussion_centre())
+
+
+def sweep_and_impacts(cfg: Config, v0: float, from_butt, speeds, points: int = SWEEP_POINTS,
+                      threads: int = 2) -> tuple[FrameSweep, ImpactMeasures]:
+    """The sweep of a frame config at ``v0`` [m/s] and impacts at ``from_butt`` [m] and ``speeds`` [m/s] (one
+    speed per position), all in one run of the frame (:func:`racketopt.simulation.frame_runs.run_frame`).
+
+    Each impact is its own integration, so the numbers are those of :func:`frame_sweep` and
+    :func:`frame_impact` at the same points (to ~1e-7 of the largest: the outputs of a batch of another
+    size differ in their last digits, tests/analysis/test_analysis_frame_compare.py).
+    """
+    model = frame_of(cfg)
+    face = strung_face(cfg)
+    xs = np.linspace(face[0], face[1], points)
+    from_butt = np.atleast_1d(np.asarray(from_butt, dtype=float))
+    positions = np.concatenate([xs, from_butt])
+    v = np.concatenate([np.full(points, float(v0)), np.broadcast_to(np.asarray(speeds, dtype=float), from_butt.shape)])
+    m = measures(run_frame(model, positions, v, threads))
+    return _sweep_of(model, float(v0), m.take(slice(0, points))), m.take(slice(points, None))
 
 
 def frame_impact(cfg: Config, from_butt: float, v0: float | None = None) -> tuple[FrameRuns, ImpactMeasures]:

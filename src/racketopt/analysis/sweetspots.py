@@ -119,7 +119,7 @@ class ThreeSweetSpots:
         return {kind: curve.as_dict(geometry) for kind, curve in self.curves().items()}
 
 
-def _window_run(params: Params, ps, spec: ModelSpec, settings: SimSettings):
+def window_run(params: Params, ps, spec: ModelSpec, settings: SimSettings):
     """First peak-to-peak [rad/s^2] and peak hand force [N] at each point of ``ps`` from one mapped run.
 
     The peak-to-peak is exactly :func:`racketopt.analysis.sweetspot.peak_to_peak_at`'s (the
@@ -138,7 +138,7 @@ def _window_run(params: Params, ps, spec: ModelSpec, settings: SimSettings):
 
 def hand_force_peaks(params: Params, ps, spec: ModelSpec, settings: SimSettings) -> np.ndarray:
     """Peak hand force ``max |c x3'|`` over the window [N] at each impact point of ``ps`` [m]."""
-    return _window_run(params, ps, spec, settings)[1]
+    return window_run(params, ps, spec, settings)[1]
 
 
 def power_spec(spec: ModelSpec) -> ModelSpec:
@@ -275,7 +275,7 @@ def three_sweet_spots(cfg, params: Params | None = None, settings: SimSettings |
     settings = settings or cfg.settings
     s = cfg.sweep
     p = sweep_points(params, s.p_min, s.p_max, s.points)
-    ptp, hand = _window_run(params, p, cfg.spec, settings)
+    ptp, hand = window_run(params, p, cfg.spec, settings)
     if vibration is None:
         vibration = refine_curve(params, cfg.spec, settings, p, ptp, s.level if level is None else level,
                                  s.level_factor)

@@ -95,7 +95,7 @@ def _impact_point(cfg, args) -> float:
 
 
 #: The commands that take a frame config (``model.kind: frame``); the others refuse one (docs/frame.md, section 7).
-FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve")
+FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve", "compare")
 
 
 def lumped_only(cfg, command: str):
@@ -244,7 +244,7 @@ def cmd_compare(args) -> int:
     from ..config.hits import hits_from_flags, load_hits
     from ..report.compare import FILES as COMPARE_FILES, compare_lines, write_compare
 
-    cfgs = [_load(path, command="compare") for path in args.rackets]
+    cfgs = [_load(path, args, command="compare") for path in args.rackets]  # --model on every racket
     flags = {"mean_cm": args.mean_cm, "sd_cm": args.sd_cm, "uniform_cm": args.uniform_cm,
              "relative_to": args.relative_to, "across_sd_cm": args.across_sd_cm, "speed": args.speed,
              "speed_sd": args.speed_sd}
@@ -464,7 +464,9 @@ def _setup_spec(p):
 
 def _setup_compare(p):
     p.add_argument("rackets", nargs="+", metavar="RACKET",
-                   help="configs with a racket section (catalogue frames, spec sheets, fitted.yaml with a racket section)")
+                   help="configs with a racket section (catalogue frames, spec sheets, fitted.yaml with a racket "
+                        "section), all on one model")
+    _model_args(p, v0=False)
     p.add_argument("--hits", help="hit distribution file (YAML, see docs/compare.md); or the flags below")
     p.add_argument("--mean-cm", type=float, help="mean impact point [cm from the tip, or from the face centre with "
                    "--relative-to face_centre] (default: each frame's face centre)")

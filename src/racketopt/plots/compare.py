@@ -53,12 +53,15 @@ class RacketCurves:
     density: np.ndarray
 
 
-def compare_curves_figure(rackets: list[RacketCurves], title: str, notes=None, tags=None) -> Figure:
+def compare_curves_figure(rackets: list[RacketCurves], title: str, notes=None, tags=None, styles=None) -> Figure:
     """The three curves of every racket over one axis in cm from the tip, with the hit densities shaded.
 
-    ``notes`` (text) are printed below the panels; ``tags`` ``{kind: short caveat}`` go into the panels' titles.
+    ``notes`` (text) are printed below the panels; ``tags`` ``{kind: short caveat}`` go into the panels' titles;
+    ``styles`` ``{kind: (y label, factor to the axis unit)}`` replaces the lumped model's labels (e.g. the frame's
+    measures).
     """
     tags = tags or {}
+    styles = styles or {}
     kinds = [k for k in KIND_STYLE if any(k in r.curves for r in rackets)]
     footnotes = [textwrap.fill(f"Note: {n}", 150) for n in (notes or [])]
     n_lines = sum(f.count("\n") + 1 for f in footnotes)
@@ -69,6 +72,7 @@ def compare_curves_figure(rackets: list[RacketCurves], title: str, notes=None, t
                        and np.allclose(r.density, rackets[0].density, rtol=1e-3, atol=1e-9) for r in rackets)
     for ax, kind in zip(axes, kinds):
         _colour, _name, ylabel, factor = KIND_STYLE[kind]
+        ylabel, factor = styles.get(kind, (ylabel, factor))
         twin = ax.twinx()
         for i, r in enumerate(rackets if not same_density else rackets[:1]):
             colour = "0.45" if same_density else RACKET_COLOURS[i % len(RACKET_COLOURS)]
@@ -136,7 +140,7 @@ def wrap_name(name: str, width: int = 18) -> str:
     return "\n".join(lines + [line])
 
 
-def compare_criteria_figure(labels: list[str], bars: dict, title: str, tags=None) -> Figure:
+def compare_criteria_figure(labels: list[str], bars: dict, title: str, tags=None, titles=None) -> Figure:
     """Per criterion a panel: each racket's expected value (bar), 90th percentile (diamond), range (line).
 
     Parameters
@@ -144,18 +148,22 @@ def compare_criteria_figure(labels: list[str], bars: dict, title: str, tags=None
     labels : list of str
         The rackets.
     bars : dict
-        ``{kind: [CriterionBar per racket]}`` in the criteria's units (rad/s^2, N, m/s).
+        ``{kind: [CriterionBar per racket]}`` in the criteria's units (lumped: rad/s^2, N, m/s).
     title : str
     tags : dict, optional
         ``{kind: short caveat}`` (e.g. ``not physical (paper)``), written under the panel's title.
+    titles : dict, optional
+        ``{kind: (title, unit label, factor, lower is better)}`` (default :data:`CRITERION_TITLES`, the lumped
+        model's).
     """
     tags = tags or {}
-    kinds = [k for k in CRITERION_TITLES if k in bars]
+    titles = titles or CRITERION_TITLES
+    kinds = [k for k in titles if k in bars]
     fig = new_figure((4.2 * len(kinds) + 0.6, 5.0))
     axes = fig.subplots(1, len(kinds), squeeze=False)[0]
     x = np.arange(len(labels))
     for ax, kind in zip(axes, kinds):
-        name, unit, factor, lower = CRITERION_TITLES[kind]
+        name, unit, factor, lower = titles[kind]
         ticks = []
         for i, b in enumerate(bars[kind]):
             colour = RACKET_COLOURS[i % len(RACKET_COLOURS)]

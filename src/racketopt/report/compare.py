@@ -21,12 +21,14 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis.compare import CRITERIA, QUANTILE, TIE_RELATIVE, Comparison, RacketResult
+from ..analysis.frame_outputs import LABELS as FRAME_LABELS
 from ..analysis.hits import FINE_PER_INTERVAL
 from ..config.caveats import caveats, tag
 from ..config.hits import SPEED_SDS, HitDistribution
 from ..io import provenance, write_bytes, write_csv, write_json, write_text
 from ..plots import render_png
-from ..plots.compare import CriterionBar, RacketCurves, compare_criteria_figure, compare_curves_figure
+from ..plots.compare import (CRITERION_TITLES, CriterionBar, RacketCurves, compare_criteria_figure,
+                             compare_curves_figure)
 from ..units import fmt, frequency_label
 from .document import Report
 from .wording import thousands, unit_text
@@ -49,14 +51,68 @@ SHEET_ROWS = (("mass [g]", "mass_g", ".1f"), ("balance [cm from the butt]", "bal
 COMFORT = {"vibration": "the buzz felt in the hand after the hit (the frame ringing: first peak-to-peak of α)",
            "shock": "the jolt the hand, wrist and elbow take at impact (the peak force on the hand)"}
 
+# The frame model's words (docs/frame.md, section 4): the same three kinds, the frame's own measures.
+FRAME_NAMES = {"vibration": "handle vibration (RMS bending velocity at the hand)",
+               "shock": "hand shock (initial jolt at the hand's pivot)", "power": "power (apparent COR e_A)"}
+FRAME_CSV_STEMS = {"vibration": ("handle_vibration", "m_per_s"), "shock": ("shock", "m_per_s2"),
+                   "power": ("e_apparent", "ratio")}
+FRAME_SHEET_ROWS = (("mass [g]", "mass_g", ".1f"), ("balance [cm from the butt]", "balance_cm", ".2f"),
+                    ("balance [pts head-light]", "points_head_light", "+.1f"),
+                    ("swingweight [kg cm²]", "swingweight_kgcm2", ".1f"),
+                    ("recoilweight [kg cm²]", "recoilweight_kgcm2", ".1f"),
+                    (f"{frequency_label('free')} [Hz]", "frequency_hz", ".1f"),
+                    (f"{frequency_label('hand')} [Hz]", "frequency_hand_hz", ".1f"),
+                    ("RA (the frame's simulated RA test)", "ra", ".0f"),
+                    ("string tension [lb]", "string_tension_lb", ".1f"),
+                    ("string tension [kg]", "string_tension_kg", ".1f"),
+                    ("node of mode 1 [cm from the tip]", "node_from_tip_cm", ".1f"),
+                    ("centre of percussion for the hand [cm from the tip]", "percussion_centre_hand_from_tip_cm",
+                     ".1f"))
+FRAME_COMFORT = {"vibration": "the buzz felt in the hand after the hit (the handle's bending vibration at the hand, "
+                              "RMS)",
+                 "shock": "the jolt the hand, wrist and elbow take at impact (the handle's initial acceleration at "
+                          "the hand's pivot)"}
+#: Each model's words and tables: names, CSV stems, spec-sheet rows, comfort, the figures' labels.
+WORDS = {"lumped": {"names": NAMES, "stems": CSV_STEMS, "rows": SHEET_ROWS, "comfort": COMFORT,
+                    "titles": CRITERION_TITLES, "styles": None,
+                    "curves": "the curves and sweet spots: each config's sweep grid at the distribution's mean ball "
+                              "speed; the vibration and hand shock of every node from one mapped run per ball "
+                              "speed, the rebound speed from a second (unilateral contact over the whole run)"},
+         "frame": {"names": FRAME_NAMES, "stems": FRAME_CSV_STEMS, "rows": FRAME_SHEET_ROWS, "comfort": FRAME_COMFORT,
+                   "titles": {"vibration": ("vibration: RMS handle vibration", "[m/s]", 1.0, True),
+                              "shock": ("hand shock: initial shock at the hand", "[m/s²]", 1.0, True),
+                              "power": ("power: apparent COR e_A", "[-]", 1.0, False)},
+                   "styles": {k: (label.replace(", ", "\n", 1) if k == "vibration" else label, 1.0)
+                              for k, label in FRAME_LABELS.items()},
+                   "curves": "the frame model (docs/frame.md): the curves and sweet spots from its sweep of the "
+                             "strung face at the distribution's mean ball speed, and every node (all positions "
+                             "and ball speeds), in one run of the frame per racket, ball against the stationary "
+                             "racket"}}
+#: Each model in a line.
+MODEL_TEXT = {"lumped": "the paper's lumped racket (model.kind: lumped)",
+              "frame": "the flexible frame (model.kind: frame, docs/frame.md)"}
+#: Decimals of each model's criteria.
+FORMATS = {"lumped": {"vibration": None, "shock": ".1f", "power": ".2f"},
+           "frame": {"vibration": ".3f", "shock": ",.0f", "power": ".3f"}}
+
 
 #: What a spread across the face does here.
 ACROSS_NOTE = ("recorded only: the model is planar (every impact point lies on the racket's long axis), so a spread "
                "across the face changes no number here")
 
 
-def _value(kind: str, x) -> str:
-    return thousands(x) if kind == "vibration" else fmt(x, spec=".1f" if kind == "shock" else ".2f")
+def _value(kind: str, x, model: str = "lumped") -> str:
+    spec = FORMATS[model][kind]
+    return thousands(x) if spec is None else fmt(x, spec=spec)
+
+
+def _unit_after(unit: str) -> str:
+    """`` rad/s²`` after a number; nothing for a pure number."""
+    return "" if unit in ("-", "") else f" {unit_text(unit)}"
+
+
+def _words(c: Comparison) -> dict:
+    return WORDS[getattr(c, "model", "lumped")]  # a Comparison is lumped unless it says
 
 
 def hits_text(hits: HitDistribution) -> list[str]:
@@ -86,15 +142,16 @@ def hits_text(hits: HitDistribution) -> list[str]:
 def winner_lines(c: Comparison) -> list[str]:
     """One line per criterion: who wins by expected value, by how much, and ties."""
     lines = []
-    for kind, (what, unit, better) in CRITERIA.items():
+    for kind, (what, unit, better) in c.criteria.items():
         order = sorted((i for i, r in enumerate(c.ranks[kind]) if r is not None), key=lambda i: c.ranks[kind][i])
-        head = f"{'least' if better == 'lower' else 'most'} {NAMES[kind]}"
+        head = f"{'least' if better == 'lower' else 'most'} {_words(c)['names'][kind]}"
         if not order:
             lines.append(f"{head}: no racket has a value")
             continue
         best = [i for i in order if c.ranks[kind][i] == 1]
         e = c.rackets[best[0]].stats[kind].expected
-        text = f"{head}: {' and '.join(c.rackets[i].label for i in best)} (expected {_value(kind, e)} {unit_text(unit)}"
+        text = (f"{head}: {' and '.join(c.rackets[i].label for i in best)} "
+                f"(expected {_value(kind, e, c.model)}{_unit_after(unit)}")
         rest = [i for i in order if c.ranks[kind][i] != 1]
         if rest:
             e2 = c.rackets[rest[0]].stats[kind].expected
@@ -121,11 +178,12 @@ def criterion_tag(c: Comparison, kind: str) -> str:
 def comfort_lines(c: Comparison) -> list[str]:
     """Which comfort criterion to read for what, and whether the two agree on this comparison."""
     best = {}
-    for kind in COMFORT:
+    comfort = _words(c)["comfort"]
+    for kind in comfort:
         ranked = [r.label for i, r in enumerate(c.rackets) if c.ranks[kind][i] == 1]
         best[kind] = ranked
     lines = [f"read {'vibration' if kind == 'vibration' else 'hand shock'} for {what}"
-             for kind, what in COMFORT.items()]
+             for kind, what in comfort.items()]
     v, s = best["vibration"], best["shock"]
     if not v or not s:
         lines.append("not every racket has both values: no comfort verdict")
@@ -151,19 +209,23 @@ def _spot_cm(r: RacketResult, kind: str):
 
 def csv_rows(c: Comparison) -> tuple[list[str], list[list]]:
     """The header and rows of compare.csv (an empty cell where a value is missing)."""
-    header = ["racket", "source", "status", "formulation", "contact", *(k for _l, k, _f in SHEET_ROWS),
+    words = _words(c)
+    header = ["racket", "source", "status", "model", "formulation", "contact", "hand",
+              *(k for _l, k, _f in words["rows"]),
               "face_centre_from_tip_cm", "hits_mean_from_tip_cm", "hits_from_tip_cm_low", "hits_from_tip_cm_high",
               "ball_speed_mean_m_per_s", *(f"{k}_spot_from_tip_cm" for k in CRITERIA),
               *(f"{k}_spot_caveat" for k in CRITERIA)]
     for kind in CRITERIA:
-        stem, unit = CSV_STEMS[kind]
+        stem, unit = words["stems"][kind]
         header += [f"{stem}_expected_{unit}", f"{stem}_p90_{unit}", f"{stem}_rank", f"{stem}_caveat"]
     rows = []
     for i, r in enumerate(c.rackets):
         sheet = r.sheet.as_json() if r.sheet is not None else {}
         pos = r.rule.position
-        row = [r.label, r.cfg.source, "ok" if r.error is None else "failed", r.cfg.spec.formulation,
-               r.cfg.spec.contact, *(sheet.get(k) for _l, k, _f in SHEET_ROWS), r.rule.face_centre_cm, pos.mean(),
+        how = r.how
+        row = [r.label, r.cfg.source, "ok" if r.error is None else "failed", how["model"], how["formulation"],
+               how["contact"], how["hand"], *(sheet.get(k) for _l, k, _f in words["rows"]), r.rule.face_centre_cm,
+               pos.mean(),
                pos.lo, pos.hi, r.rule.speed.mean(), *(_spot_cm(r, k) for k in CRITERIA),
                *(_spot_caveat(r, k) for k in CRITERIA)]
         for kind in CRITERIA:
@@ -179,7 +241,7 @@ def comparison_json(c: Comparison, files) -> dict:
     rackets = []
     for i, r in enumerate(c.rackets):
         record = {"label": r.label, "source": r.cfg.source, "status": "ok" if r.error is None else "failed",
-                  "message": r.error, "formulation": r.cfg.spec.formulation, "contact": r.cfg.spec.contact,
+                  "message": r.error, **r.how,
                   "curves_ball_speed_m_per_s": r.speed, "wall_time_s": r.wall_time_s,
                   "hits": {"face_from_tip_cm": list(r.rule.face_cm), "face_centre_from_tip_cm": r.rule.face_centre_cm,
                            "mean_from_tip_cm": r.rule.position.mean(),
@@ -198,14 +260,14 @@ def comparison_json(c: Comparison, files) -> dict:
                                                                      if x is not None),
                                                                     key=lambda j: c.ranks[kind][j])],
                       "ranks": c.ranks[kind], "ties": [[c.rackets[j].label for j in g] for g in c.ties[kind]],
-                      "tie_relative": TIE_RELATIVE} for kind, (what, unit, better) in CRITERIA.items()}
+                      "tie_relative": TIE_RELATIVE} for kind, (what, unit, better) in c.criteria.items()}
     shared = {"created", "command", "versions"}
-    return {"status": "ok" if not c.failed else "failed",
+    return {"status": "ok" if not c.failed else "failed", "model": c.model,
             "message": None if not c.failed else f"{len(c.failed)} racket(s) could not be simulated",
             "hits": {**c.hits.as_dict(), "across_note": ACROSS_NOTE}, "quadrature": _quadrature(c), "rackets": rackets, "ranking": ranking,
             "comfort": comfort_lines(c), "notes": c.notes, "wall_time_s": c.wall_time_s, "files": list(files),
             "provenance": provenance(None, hits_file=c.hits.raw, rackets=[
-                {k: v for k, v in provenance(r.cfg).items() if k not in shared} for r in c.rackets])}
+                {k: v for k, v in (r.record or provenance(r.cfg)).items() if k not in shared} for r in c.rackets])}
 
 
 def _quadrature(c: Comparison) -> dict:
@@ -223,7 +285,7 @@ def build_compare(c: Comparison) -> Report:
     title = f"racketopt compare: {', '.join(r.label for r in c.rackets)}"
     rep = Report(title)
     rep.h(1, f"Racket comparison for one player ({c.hits.name})")
-    rep.p("The hit distribution, placed on each racket:")
+    rep.p(f"Model: {MODEL_TEXT[c.model]}. The hit distribution, placed on each racket:")
     rep.ul(hits_text(c.hits))
     ok = [r for r in c.rackets if r.error is None]
     rep.h(2, "Who wins (ranked by the expected value over the hits)")
@@ -236,21 +298,24 @@ def build_compare(c: Comparison) -> Report:
     rows = [["hits: mean [cm from the tip]", *(fmt(r.rule.position.mean(), spec=".1f") for r in c.rackets)],
             ["hits: range [cm from the tip]", *(f"{r.rule.position.lo:.1f} – {r.rule.position.hi:.1f}"
                                                 for r in c.rackets)]]
-    for kind, (_what, unit, better) in CRITERIA.items():
+    names = _words(c)["names"]
+    for kind, (_what, unit, better) in c.criteria.items():
         stats = [r.stats.get(kind) for r in c.rackets]
         warn = f" — {criterion_tag(c, kind)}" if criterion_tag(c, kind) else ""
-        rows.append([f"{NAMES[kind]}: expected [{unit_text(unit)}] ({better} is better){warn}",
-                     *(f"{_value(kind, s and s.expected)} (#{fmt(c.ranks[kind][i])})" for i, s in enumerate(stats))])
-        rows.append([f"{NAMES[kind]}: 90th percentile [{unit_text(unit)}]",
-                     *(_value(kind, s and s.p90) for s in stats)])
+        rows.append([f"{names[kind]}: expected [{unit_text(unit)}] ({better} is better){warn}",
+                     *(f"{_value(kind, s and s.expected, c.model)} (#{fmt(c.ranks[kind][i])})"
+                       for i, s in enumerate(stats))])
+        rows.append([f"{names[kind]}: 90th percentile [{unit_text(unit)}]",
+                     *(_value(kind, s and s.p90, c.model) for s in stats)])
     rep.table(["", *(r.label for r in c.rackets)], rows)
     rep.p("(#n): the rank by the expected value.")
     rep.h(2, "Spec sheets side by side")
     sheets = [(r.label, r.sheet.as_json()) for r in ok]
-    table = [[label, *(fmt(s[key], spec=spec) for _n, s in sheets)] for label, key, spec in SHEET_ROWS]
+    table = [[label, *(fmt(s[key], spec=spec) for _n, s in sheets)] for label, key, spec in _words(c)["rows"]]
     table.append(["face centre [cm from the tip]", *(fmt(r.rule.face_centre_cm, spec=".1f") for r in ok)])
-    table.append(["hitting weight at the face centre [g]",
-                  *(fmt(s["hitting_weight"]["face_centre_g"], spec=".0f") for _n, s in sheets)])
+    if all("hitting_weight" in s for _n, s in sheets):
+        table.append(["hitting weight at the face centre [g]",
+                      *(fmt(s["hitting_weight"]["face_centre_g"], spec=".0f") for _n, s in sheets)])
     rep.table(["quantity", *(n for n, _s in sheets)], table)
     rep.h(2, "The three sweet spots [cm from the tip]")
     rep.table(["racket", "vibration", "shock", "power", "curves at ball speed [m/s]"],
@@ -261,7 +326,7 @@ def build_compare(c: Comparison) -> Report:
         curves = [RacketCurves(r.label, r.cfg.racket.geometry, r.spots.curves(), *_density(r)) for r in ok]
         fig = compare_curves_figure(curves, "Vibration, shock and power curves on one racket axis "
                                     "(each racket's own curves and hit density)", c.notes,
-                                    {kind: criterion_tag(c, kind) for kind in CRITERIA})
+                                    {kind: criterion_tag(c, kind) for kind in CRITERIA}, _words(c)["styles"])
         rep.figure("compare_curves.png", render_png(fig), "The three curves of every racket over the distance "
                    "from the tip, each sweet spot marked; shaded: the hit density on each frame (right axis).")
     bars = {kind: [CriterionBar(*(None,) * 4, c.ranks[kind][i]) if kind not in r.stats else
@@ -270,7 +335,7 @@ def build_compare(c: Comparison) -> Report:
             for kind in CRITERIA}
     fig = compare_criteria_figure([r.label for r in c.rackets], bars,
                                   f"The player's numbers over the hits ({c.hits.name})",
-                                  {kind: criterion_tag(c, kind) for kind in CRITERIA})
+                                  {kind: criterion_tag(c, kind) for kind in CRITERIA}, _words(c)["titles"])
     rep.figure("compare_criteria.png", render_png(fig), "Expected value (bar), 90th percentile (diamond) and range "
                "over all simulated hits (line) of each criterion; # the rank by expected value.")
     rep.h(2, "Notes")
@@ -286,7 +351,7 @@ def build_compare(c: Comparison) -> Report:
     rep.ul([f"positions: {q['position']}", f"ball speeds: {q['ball_speed']}", f"expected value: {q['expected']}",
             f"90th percentile: {q['p90']}",
             f"ranking: by the expected value; values within {TIE_RELATIVE:.1%} of each other share a rank",
-            "the curves and sweet spots: each config's sweep grid at the distribution's mean ball speed",
+            _words(c)["curves"],
             f"time: {c.wall_time_s:.1f} s for {len(c.rackets)} racket(s)"])
     rep.h(2, "Files")
     rep.ul([f for f in FILES if not f.endswith(".png") or f in rep.figures])
@@ -319,8 +384,10 @@ def write_compare(c: Comparison, out) -> list[str]:
 
 def compare_lines(c: Comparison) -> list[str]:
     """What ``racketopt compare`` prints: each racket's expected and 90th-percentile numbers, then the winners."""
-    lines = ["hits: " + "; ".join(hits_text(c.hits)[1:]), ""]
-    head = f"  {'racket':<28}" + "".join(f"{NAMES[k].split(' (')[0] + ' [' + CRITERIA[k][1] + ']':>30}" for k in CRITERIA)
+    lines = [f"model: {MODEL_TEXT[c.model]}", "hits: " + "; ".join(hits_text(c.hits)[1:]), ""]
+    names = _words(c)["names"]
+    head = f"  {'racket':<28}" + "".join(f"{names[k].split(' (')[0] + ' [' + unit + ']':>30}"
+                                         for k, (_w, unit, _b) in c.criteria.items())
     lines += [head, f"  {'':<28}" + "".join(f"{'expected / p90 (rank)':>30}" for _k in CRITERIA)]
     for i, r in enumerate(c.rackets):
         if r.error is not None:
@@ -329,7 +396,8 @@ def compare_lines(c: Comparison) -> list[str]:
         cells = []
         for kind in CRITERIA:
             s = r.stats[kind]
-            cells.append(f"{_value(kind, s.expected)} / {_value(kind, s.p90)} ({fmt(c.ranks[kind][i])})")
+            cells.append(f"{_value(kind, s.expected, c.model)} / {_value(kind, s.p90, c.model)} "
+                         f"({fmt(c.ranks[kind][i])})")
         lines.append(f"  {r.label:<28}" + "".join(f"{cell:>30}" for cell in cells))
     lines += [""] + [f"  {line}" for line in winner_lines(c)]
     lines += [""] + [f"  comfort: {line}" for line in comfort_lines(c)]

@@ -43,8 +43,8 @@ class FrameRuns:
         Sample times [s], from first touch.
     positions : ndarray
         Impact points [m from the butt].
-    v0 : float
-        Ball speed [m/s] relative to the stationary racket.
+    v0 : float or ndarray
+        Ball speed [m/s] relative to the stationary racket: one for every point, or one per point.
     outputs : dict of str to ndarray
         Each of :data:`racketopt.model.frame.dynamics.OUTPUT_NAMES`: ``(points, samples)``.
     integrated : ndarray of bool
@@ -56,7 +56,7 @@ class FrameRuns:
 
     t: np.ndarray
     positions: np.ndarray
-    v0: float
+    v0: float | np.ndarray
     outputs: dict
     integrated: np.ndarray
     states: np.ndarray | None = None
@@ -83,21 +83,32 @@ def _runner(model: FrameModel, samples: int, threads: int) -> ca.Function:
     return ca.Function("frame_run", [phi, v0], [states]).map(CHUNK, "thread", threads)
 
 
-def _integrate(model: FrameModel, phi: np.ndarray, v0: float, samples: int, threads: int) -> np.ndarray:
-    """States ``(points, states, samples + 1)`` by CVODES, the points in chunks."""
+def _speeds_text(speeds: np.ndarray) -> str:
+    """``"25 m/s"``, or ``"22-28 m/s"`` for several ball speeds."""
+    return f"{speeds[0]:g} m/s" if np.ptp(speeds) == 0 else f"{speeds.min():g}-{speeds.max():g} m/s"
+
+
+def _integrate(model: FrameModel, phi: np.ndarray, v0: np.ndarray, samples: int, threads: int) -> np.ndarray:
+    """States ``(points, states, samples + 1)`` by CVODES, the points in chunks; ``v0`` [m/s] one per point.
+
+    Every point is its own integrator (mapped), so a point's numbers do not depend on the others in its call.
+    """
     runner = _runner(model, samples, max(1, int(threads)))
     ns = model.dynamics.n_states
     out = []
     for start in range(0, phi.shape[1], CHUNK):
         chunk = phi[:, start:start + CHUNK]
+        speeds = v0[start:start + CHUNK]
         pad = CHUNK - chunk.shape[1]
         full = np.hstack([chunk, np.repeat(chunk[:, -1:], pad, axis=1)]) if pad else chunk
+        speeds = np.concatenate([speeds, np.repeat(speeds[-1:], pad)]) if pad else speeds
         try:
             with interruptible(), quiet_native_output():          # Ctrl-C, and no CasADi dumps on a failure
-                res = np.array(runner(full, np.full((1, CHUNK), v0)))
+                res = np.array(runner(full, speeds[None, :]))
         except RuntimeError as exc:
             raise IntegrationError("CV_FAILURE", "tighten model.frame.rtol/atol or shorten the window",
-                                   f"a frame impact at v0 = {v0:g} m/s ({str(exc).splitlines()[-1][:120]})") from None
+                                   f"a frame impact at v0 = {_speeds_text(speeds)} "
+                                   f"({str(exc).splitlines()[-1][:120]})") from None
         out.append(res.reshape(ns, CHUNK, samples + 1).transpose(1, 0, 2)[:CHUNK - pad])
     return np.concatenate(out, axis=0)
 
@@ -163,10 +174,12 @@ def _linear_share(model: FrameModel, states: np.ndarray, phi: np.ndarray) -> np.
     return model.bed.cubic * x ** 2 / model.bed.stiffness
 
 
-def run_frame(model: FrameModel, positions, v0: float, threads: int = 2, keep_states: bool = False) -> FrameRuns:
+def run_frame(model: FrameModel, positions, v0, threads: int = 2, keep_states: bool = False) -> FrameRuns:
     """Impacts of a ball at ``v0`` [m/s] at ``positions`` [m from the butt] on a stationary frame.
 
-    ``keep_states`` keeps the states of every sample (for checks; a sweep needs only the outputs).
+    ``v0``: one ball speed for every point, or one per point (e.g. a compare's quadrature nodes,
+    every (speed, position) pair in one call). ``keep_states`` keeps the states of every sample
+    (for checks; a sweep needs only the outputs).
 
     Raises
     ------
@@ -174,13 +187,14 @@ def run_frame(model: FrameModel, positions, v0: float, threads: int = 2, keep_st
         When CVODES fails at any point, or a run is not finite.
     """
     positions = np.atleast_1d(np.asarray(positions, dtype=float))
+    speeds = np.broadcast_to(np.asarray(v0, dtype=float), positions.shape).copy()
     setup = model.setup
     dyn = model.dynamics
     n = dyn.n
     phi = model.impact_modes.at(positions).T                        # (modes, points)
     total = setup.samples
     first = min(total, int(np.ceil(CONTACT_WINDOW / (setup.window / total))))
-    states = _integrate(model, phi, v0, first, threads)
+    states = _integrate(model, phi, speeds, first, threads)
     integrated = np.zeros(len(positions), dtype=bool)
     if first < total:
         end = states[:, :, -1]
@@ -194,12 +208,13 @@ def run_frame(model: FrameModel, positions, v0: float, threads: int = 2, keep_st
             ok[np.flatnonzero(ok)[again]] = False
         bad = ~ok
         if np.any(bad):
-            rest[bad] = _integrate(model, phi[:, bad], v0, total, threads)[:, :, first:]
+            rest[bad] = _integrate(model, phi[:, bad], speeds[bad], total, threads)[:, :, first:]
             integrated = bad
         states = np.concatenate([states, rest[:, :, 1:]], axis=2)
     data = dyn.sampled_outputs(states, phi)
     if not np.all(np.isfinite(data)):
-        raise IntegrationError("NaN", "the frame's run produced non-finite values", f"v0 = {v0:g} m/s")
+        raise IntegrationError("NaN", "the frame's run produced non-finite values", f"v0 = {_speeds_text(speeds)}")
     t = np.linspace(0.0, setup.window, total + 1)
-    return FrameRuns(t, positions, float(v0), {name: data[k] for k, name in enumerate(OUTPUT_NAMES)}, integrated,
+    return FrameRuns(t, positions, float(v0) if np.ndim(v0) == 0 else speeds,
+                     {name: data[k] for k, name in enumerate(OUTPUT_NAMES)}, integrated,
                      states if keep_states else None)
