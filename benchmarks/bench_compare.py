@@ -182,7 +182,9 @@ def main() -> None:
     ap.add_argument("--json", help="save every figure here")
     args = ap.parse_args()
     sys.path.insert(0, str(ROOT / "src"))
-    out = {"machine": {"python": platform.python_version(), "cpu_count": os.cpu_count()}}
+    out = {"machine": {"python": platform.python_version(), "cpu_count": os.cpu_count()},
+           "load_start": os.getloadavg()}
+    print("load average at the start: " + ", ".join(f"{x:.2f}" for x in out["load_start"]))
     lumped = out["lumped"] = lumped_case(args.repeat, args.points)
     print(f"lumped: {len(RACKETS)} rackets, {lumped['impacts']} impacts ({args.points} positions x speed nodes)")
     for what in ("nodes", "compare"):
@@ -200,6 +202,8 @@ def main() -> None:
           f"and the sweeps)")
     print(f"  a run per speed node {b['median_s']:6.2f} s  one run per racket {a['median_s']:6.2f} s  "
           f"ratio {b['median_s'] / a['median_s']:.2f}")
+    out["load_end"] = os.getloadavg()
+    print("load average at the end: " + ", ".join(f"{x:.2f}" for x in out["load_end"]))
     if args.json:
         Path(args.json).write_text(json.dumps(out, indent=2))
 

@@ -63,3 +63,18 @@ def test_names_wrap_at_underscores():
     assert wrap_name("babolat_pure_drive_2021", 13) == "babolat_pure_\ndrive_2021"
     assert wrap_name("babolat_pure_drive_2021", 12) == "babolat_\npure_drive_\n2021"
     assert wrap_name("short") == "short"
+
+
+def test_the_frames_labels_and_a_range_below_zero():
+    """The frame's criteria in their own words and units; an e_A below 0 near the tip keeps its whole range."""
+    titles = {"vibration": ("vibration: RMS handle vibration", "[m/s]", 1.0, True),
+              "power": ("power: apparent COR e_A", "[-]", 1.0, False)}
+    bars = {"vibration": [CriterionBar(0.35, 0.67, 0.05, 1.9, 1)],
+            "power": [CriterionBar(0.35, 0.40, -0.12, 0.43, 1)]}
+    fig = compare_criteria_figure(["frame"], bars, "frame", titles=titles)
+    vib, power = fig.axes[:2]
+    assert vib.get_ylabel() == "[m/s]" and "RMS handle vibration" in vib.get_title()
+    assert power.get_ylim()[0] <= -0.12 and vib.get_ylim()[0] == 0.0
+    styles = {"vibration": ("handle vibration, RMS\n[m/s]", 1.0)}
+    curves = compare_curves_figure([_racket("a", A, 0.0)], "t", styles=styles)
+    assert curves.axes[0].get_ylabel() == "handle vibration, RMS\n[m/s]"

@@ -67,6 +67,11 @@ class ImpactMeasures:
         """The measures of some of the impacts (``index``: a slice, or indices into the points)."""
         return ImpactMeasures(*(getattr(self, f.name)[index] for f in fields(self)))
 
+    @staticmethod
+    def joined(parts) -> ImpactMeasures:
+        """The measures of several sets of impacts, one after the other."""
+        return ImpactMeasures(*(np.concatenate([getattr(m, f.name) for m in parts]) for f in fields(ImpactMeasures)))
+
 
 def release_times(t: np.ndarray, release_function: np.ndarray) -> np.ndarray:
     """The first downward zero of the release function after first touch, per row, by linear interpolation [s].

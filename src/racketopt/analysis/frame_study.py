@@ -12,6 +12,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..config.frame_section import MAX_FRAME_STATE_SAMPLES
 from ..config.racket import FRAME_AT_TIP, HEAD_ASPECT, IN
 from ..config.schema import Config
 from ..model.frame.model import FrameModel, build_frame, sheet_of
@@ -102,8 +103,19 @@ def sweep_and_impacts(cfg: Config, v0: float, from_butt, speeds, points: int = S
     from_butt = np.atleast_1d(np.asarray(from_butt, dtype=float))
     positions = np.concatenate([xs, from_butt])
     v = np.concatenate([np.full(points, float(v0)), np.broadcast_to(np.asarray(speeds, dtype=float), from_butt.shape)])
-    m = measures(run_frame(model, positions, v, threads))
+    size = run_points(cfg)
+    m = ImpactMeasures.joined([measures(run_frame(model, positions[i:i + size], v[i:i + size], threads))
+                               for i in range(0, positions.size, size)])
     return _sweep_of(model, float(v0), m.take(slice(0, points))), m.take(slice(points, None))
+
+
+def run_points(cfg: Config) -> int:
+    """Most impact points of one run of the frame in :func:`sweep_and_impacts`: the memory of a sweep at
+    the largest setup ``model.frame`` allows (:data:`racketopt.config.frame_section.MAX_FRAME_STATE_SAMPLES`
+    state samples a point over :data:`SWEEP_POINTS` points, about 1 GB). At the default setup 1 079 points: a
+    comparison's default 81 positions x 5 ball speeds and the sweep are one run."""
+    per_point = (cfg.frame.bending_modes + 4) * (cfg.frame.samples + 1)
+    return max(1, MAX_FRAME_STATE_SAMPLES * SWEEP_POINTS // per_point)
 
 
 def frame_impact(cfg: Config, from_butt: float, v0: float | None = None) -> tuple[FrameRuns, ImpactMeasures]:

@@ -179,7 +179,10 @@ def compare_criteria_figure(labels: list[str], bars: dict, title: str, tags=None
                      + (f"\n{tags[kind]}" if tags.get(kind) else ""), fontsize=9,
                      color="C3" if tags.get(kind) else "k")
         ax.grid(alpha=0.3, axis="y")
-        ax.set_ylim(bottom=0)
+        lows = [b.lowest * factor for b in bars[kind] if b.lowest is not None]
+        ax.set_ylim(bottom=min([0.0, *lows]) * 1.05)  # e.g. e_A below 0 near the tip: its range is not cut off
+        if min([0.0, *lows]) < 0:
+            ax.axhline(0.0, color="k", lw=0.6)
         ax.set_xlim(-0.6, len(labels) - 0.4)
     handles = [Patch(color="0.5", alpha=0.75, label="expected value"),
                Line2D([], [], color="k", marker="D", mfc="w", ls="", label="90th percentile"),
