@@ -56,13 +56,17 @@ def state_scale(theta):
 
 @lru_cache(maxsize=128)
 def _stacked_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: SimSettings,
-                      n: int, with_states: bool) -> ca.Function:
+                      n: int, with_states: bool, names: tuple | None = None) -> ca.Function:
     """One CVODES system holding ``n`` impact points side by side (8 n states).
 
     ``f(theta[11], ps[1 x n]) -> alpha[n x nT]`` and, ``with_states``, also
     ``Y[8n x nT]`` (point j in rows 8j..8j+7) and ``O[7n x nT]`` (outputs of point j in
     rows 7j..7j+6, order of :data:`racketopt.model.OUTPUT_NAMES`); without states but with
     unilateral contact also ``delta1[n x nT]`` (where alpha has its corner).
+
+    With ``names`` (outputs of :data:`racketopt.model.OUTPUT_NAMES` and states of
+    :data:`~racketopt.model.STATE_NAMES`) it returns those rows only, ``<name>_rows[n x nT]`` each, in order:
+    the same integration, without the cost of every state and output at every time.
 
     CVODES integrates the states divided by :func:`state_scale` (see :data:`V_REF`); the
     states and outputs returned are in SI units.
@@ -81,7 +85,10 @@ def _stacked_function(spec: ModelSpec, t_end: float, n_intervals: int, settings:
     # per output time: stacked scaled state column -> alpha of every point (and all outputs)
     outs = model.outputs.map(n)(Ys, Pcols)
     per_time = [outs[0].T]
-    if with_states:
+    if names is not None:
+        per_time = [outs[OUTPUT_NAMES.index(m)].T if m in OUTPUT_NAMES else Ys[STATE_NAMES.index(m), :].T
+                    for m in names]
+    elif with_states:
         per_time.append(ca.vec(ca.vertcat(*outs)))
     elif spec.contact == "unilateral":
         per_time.append(outs[OUTPUT_NAMES.index("delta1")].T)
@@ -92,6 +99,8 @@ def _stacked_function(spec: ModelSpec, t_end: float, n_intervals: int, settings:
     k = state_scale(theta)
     Z = integ(x0=ca.repmat(model.initial_state(theta) / k, n, 1), p=ca.vertcat(theta, ps.T))["xf"]
     res = column.map(grid.size).call([Z, theta, ps])
+    if names is not None:
+        return ca.Function("impacts", [theta, ps], res, ["theta", "ps"], [f"{m}_rows" for m in names])
     if with_states:
         return ca.Function("impacts", [theta, ps], [res[0], k * Z, res[1]],
                            ["theta", "ps"], ["alpha", "Y", "O"])
@@ -119,7 +128,7 @@ def _chunks(n_points: int) -> tuple[int, int]:
 
 @lru_cache(maxsize=128)
 def impacts_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: SimSettings,
-                     n_points: int, with_states: bool = False) -> ca.Function:
+                     n_points: int, with_states: bool = False, names: tuple | None = None) -> ca.Function:
     """Many impact points at once: stacked CVODES systems (:func:`_chunks`), run on up to
     ``settings.n_threads`` threads. The stacks depend on the number of points only, so the
     threads change the wall time, never the numbers.
@@ -130,10 +139,11 @@ def impacts_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: 
         ``(theta[11], ps[1 x n]) -> alpha[n x nT]`` and, ``with_states``, also
         ``Y[8n x nT]`` (point j in rows 8j..8j+7) and ``O[7n x nT]`` (outputs of point j
         in rows 7j..7j+6). Differentiable (forward sensitivities through CVODES), so the
-        optimiser calls it symbolically.
+        optimiser calls it symbolically. With ``names``: those rows only, ``<name>_rows[n x nT]`` each
+        (:func:`_stacked_function`).
     """
     count, size = _chunks(n_points)
-    f = _stacked_function(spec, t_end, n_intervals, settings, size, with_states)
+    f = _stacked_function(spec, t_end, n_intervals, settings, size, with_states, names)
     if count == 1 and size == n_points:
         return f
     theta = ca.MX.sym("theta", N_PARAMS)
@@ -144,7 +154,8 @@ def impacts_function(spec: ModelSpec, t_end: float, n_intervals: int, settings: 
     res = (f.map(count, "thread", threads) if threads > 1 else f.map(count, "serial")).call([theta, ps_padded])
     nT = n_intervals + 1
     offsets = list(range(0, count * nT + 1, nT))
-    rows_per_point = [{"alpha": 1, "delta1": 1, "Y": N_STATES, "O": len(OUTPUT_NAMES)}[n] for n in f.name_out()]
+    rows_per_point = [1 if names is not None else {"alpha": 1, "delta1": 1, "Y": N_STATES, "O": len(OUTPUT_NAMES)}[n]
+                      for n in f.name_out()]
     outs = [ca.vertcat(*ca.horzsplit(r, offsets))[: n_points * k, :] for r, k in zip(res, rows_per_point)]
     return ca.Function("impacts", [theta, ps], outs, ["theta", "ps"], f.name_out())
 
@@ -196,8 +207,8 @@ def run_outputs(params: Params, ps, spec: ModelSpec, settings: SimSettings, t_en
                 names) -> dict[str, np.ndarray]:
     """Named numbers of many impact points on ``n_intervals + 1`` equal steps over ``[0, t_end]`` [s].
 
-    The exact solution computes only what is asked; CVODES integrates the states and outputs and
-    the rows asked for are picked.
+    The exact solution computes only what is asked; so does CVODES (one stacked system returning the
+    rows asked for: the numbers of :func:`run_impacts` with its states and outputs, at less cost).
 
     Parameters
     ----------
@@ -227,9 +238,10 @@ def run_outputs(params: Params, ps, spec: ModelSpec, settings: SimSettings, t_en
     if settings.integrator == "exact":
         states, out = _exact_run(params, ps, spec, t_end, n_intervals, outputs)
         return {n: out[n] if n in out else states[..., STATE_NAMES.index(n)] for n in names}
-    _alpha, Y, O = run_impacts(params, ps, spec, settings, t_end, n_intervals, True)
-    return {n: O[OUTPUT_NAMES.index(n)::len(OUTPUT_NAMES)] if n in OUTPUT_NAMES
-            else Y[STATE_NAMES.index(n)::N_STATES] for n in names}
+    once = tuple(dict.fromkeys(names))
+    f = impacts_function(spec, t_end, n_intervals, settings, ps.size, False, once)
+    rows = dict(zip(once, evaluate(f, params.as_list(), ps)))
+    return {n: rows[n] for n in names}
 
 
 def impact_samples(params: Params, ps, spec: ModelSpec = ModelSpec(), settings: SimSettings = SimSettings(),
