@@ -14,6 +14,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..config.frame_section import MAX_FRAME_STATE_SAMPLES
 from ..config.racket import FRAME_AT_TIP, HEAD_ASPECT, IN
 from ..config.schema import Config
 from ..model.frame.model import FrameModel, build_frame, restrung, sheet_of
@@ -99,9 +100,42 @@ def sweep_model(model: FrameModel, face: tuple[float, float], v0: float, points:
                 threads: int = 2) -> FrameSweep:
     """The sweep of a frame over ``face`` [m from the butt] at ``v0`` [m/s]."""
     xs = np.linspace(face[0], face[1], points)
-    m = measures(run_frame(model, xs, v0, threads))
+    return _sweep_of(model, v0, measures(run_frame(model, xs, v0, threads)))
+
+
+def _sweep_of(model: FrameModel, v0: float, m: ImpactMeasures) -> FrameSweep:
     node = model.sheet.length - model.node_from_tip()
     return FrameSweep(model, v0, m, sweet_spots(m), node, model.percussion_centre())
+
+
+def sweep_and_impacts(cfg: Config, v0: float, from_butt, speeds, points: int = SWEEP_POINTS,
+                      threads: int = 2) -> tuple[FrameSweep, ImpactMeasures]:
+    """The sweep of a frame config at ``v0`` [m/s] and impacts at ``from_butt`` [m] and ``speeds`` [m/s] (one
+    speed per position), all in one run of the frame (:func:`racketopt.simulation.frame_runs.run_frame`).
+
+    Each impact is its own integration, so the numbers are those of :func:`frame_sweep` and
+    :func:`frame_impact` at the same points (to ~1e-7 of the largest: the outputs of a batch of another
+    size differ in their last digits, tests/analysis/test_analysis_frame_compare.py).
+    """
+    model = frame_of(cfg)
+    face = strung_face(cfg)
+    xs = np.linspace(face[0], face[1], points)
+    from_butt = np.atleast_1d(np.asarray(from_butt, dtype=float))
+    positions = np.concatenate([xs, from_butt])
+    v = np.concatenate([np.full(points, float(v0)), np.broadcast_to(np.asarray(speeds, dtype=float), from_butt.shape)])
+    size = run_points(cfg)
+    m = ImpactMeasures.joined([measures(run_frame(model, positions[i:i + size], v[i:i + size], threads))
+                               for i in range(0, positions.size, size)])
+    return _sweep_of(model, float(v0), m.take(slice(0, points))), m.take(slice(points, None))
+
+
+def run_points(cfg: Config) -> int:
+    """Most impact points of one run of the frame in :func:`sweep_and_impacts`: the memory of a sweep at
+    the largest setup ``model.frame`` allows (:data:`racketopt.config.frame_section.MAX_FRAME_STATE_SAMPLES`
+    state samples a point over :data:`SWEEP_POINTS` points, about 1 GB). At the default setup 1 079 points: a
+    comparison's default 81 positions x 5 ball speeds and the sweep are one run."""
+    per_point = (cfg.frame.bending_modes + 4) * (cfg.frame.samples + 1)
+    return max(1, MAX_FRAME_STATE_SAMPLES * SWEEP_POINTS // per_point)
 
 
 def frame_impact(cfg: Config, from_butt: float, v0: float | None = None) -> tuple[FrameRuns, ImpactMeasures]:
