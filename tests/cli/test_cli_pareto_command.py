@@ -10,7 +10,6 @@ import pytest
 import yaml
 
 from racketopt.cli import main
-from racketopt.cli.commands import FRAME_COMMANDS
 
 ROOT = Path(__file__).resolve().parents[2]
 FRAME = ROOT / "configs" / "frame_worst_vibration_pure_drive.yaml"
@@ -49,10 +48,6 @@ def _refused(path, tmp_path, capsys) -> str:
     assert not out.exists()
     assert time.perf_counter() - t0 < 10, "refused only after solving?"
     return err
-
-
-def test_pareto_takes_a_frame_config():
-    assert "pareto" in FRAME_COMMANDS
 
 
 @pytest.mark.parametrize("pareto, key, words", BAD, ids=[b[1] + "-" + str(i) for i, b in enumerate(BAD)])

@@ -94,26 +94,12 @@ def _impact_point(cfg, args) -> float:
         raise BadInput(f"{cfg.source}: {exc}") from None
 
 
-#: The commands that take a frame config (``model.kind: frame``); the others refuse one (docs/frame.md, section 7).
-FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve", "pareto", "match", "fit", "report",
-                  "explore", "batch", "compare")
-
-
-def lumped_only(cfg, command: str):
-    """``cfg``, or one line and exit 2 where a command does not take the frame model yet."""
-    if getattr(cfg, "kind", "lumped") == "frame" and command not in FRAME_COMMANDS:
-        raise BadInput(f"{cfg.source}: model.kind: frame: `{command}` does not take the frame model yet (it takes "
-                       f"{', '.join(FRAME_COMMANDS)}; docs/frame.md); use model.kind: lumped")
-    return cfg
-
-
-def _load(path, args=None, command: str | None = None):
-    """The config of ``path``, with the command line's ``--model`` and ``--v0`` applied (checked as config values);
-    a frame config is refused by the commands that do not take it (``command``, default the parsed command's)."""
+def _load(path, args=None):
+    """The config of ``path``, with the command line's ``--model`` and ``--v0`` applied (checked as config values).
+    Every command takes either model (docs/frame.md, section 7)."""
     from ..config import load
 
-    command = command or getattr(args, "command", None) or "this command"
-    return lumped_only(_frame_checks(_apply_flags(load(path), args)), command)
+    return _frame_checks(_apply_flags(load(path), args))
 
 
 def _frame_checks(cfg):
@@ -249,7 +235,7 @@ def cmd_compare(args) -> int:
     from ..config.hits import hits_from_flags, load_hits
     from ..report.compare import FILES as COMPARE_FILES, compare_lines, write_compare
 
-    cfgs = [_load(path, args, command="compare") for path in args.rackets]  # --model on every racket
+    cfgs = [_load(path, args) for path in args.rackets]  # --model on every racket
     flags = {"mean_cm": args.mean_cm, "sd_cm": args.sd_cm, "uniform_cm": args.uniform_cm,
              "relative_to": args.relative_to, "across_sd_cm": args.across_sd_cm, "speed": args.speed,
              "speed_sd": args.speed_sd}
@@ -351,7 +337,6 @@ def cmd_batch(args) -> int:
     from ..batch import RESULTS_CSV, RESULTS_JSONL, STUDY_JSON, SUMMARY_PNG, StudyInterrupted, load_study, run_study
 
     study = load_study(args.study)
-    lumped_only(study.base, "batch")
     workers = getattr(args, "workers", None)
     if workers is not None and workers < 0:
         raise ConfigError("--workers", None, "", f"must be 0 (this process) or more (got {workers})")
@@ -432,7 +417,7 @@ def cmd_explore(args) -> int:
     except (OSError, UnicodeError, ValueError) as exc:
         raise BadInput(f"--address {args.address}: not an address of this machine ({exc})") from None
     if args.config:
-        _load(args.config, command="explore")  # bad input: one line, before any server starts
+        _load(args.config)  # bad input: one line, before any server starts
     try:
         serve(args.config, port=args.port, address=args.address, open_browser=not args.no_browser)
     except OSError as exc:

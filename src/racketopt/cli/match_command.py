@@ -64,10 +64,10 @@ def run_match(args, load, out_dir, failed, files) -> int:
     if max_places is not None and not 1 <= max_places <= 7:
         raise BadInput(f"--max-places: give 1 to 7 places (got {max_places})")
     if targets:
-        reference, target = targets, load(args.reference, command="match")
+        reference, target = targets, load(args.reference)
         checked = ((target, "TARGET"),)
     else:
-        reference, target = load(args.reference, command="match"), load(args.target, command="match")
+        reference, target = load(args.reference), load(args.target)
         checked = ((reference, "REFERENCE"), (target, "TARGET"))
     for cfg, which in checked:
         if cfg.racket is None:
