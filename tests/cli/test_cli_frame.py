@@ -217,3 +217,25 @@ def test_an_optimal_frame_solve_with_no_recipe_to_build_exits_3(tmp_path, monkey
     record["recipe"]["usable"] = True
     assert solve_frame_command(cfg, args, _out_dir, _failed) == 0
 
+
+
+def test_simulate_and_sweep_read_the_config_s_own_point_and_points(workdir, capsys):
+    """The config's simulation.from_tip_cm and sweep.points hold on the frame as in a batch study (they were
+    ignored: simulate always hit the centre of the strings, sweep always took 81 points)."""
+    data = yaml.safe_load(CONFIG.read_text())
+    data["model"]["kind"] = "frame"
+    data["model"]["frame"] = {"elements": 16, "bending_modes": 4, "samples": 300}
+    data["simulation"] = {"from_tip_cm": 12.5}
+    data["sweep"] = {"points": 21}
+    path = workdir / "own.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert main(["simulate", str(path)]) == 0
+    s = strict_json((workdir / "results" / "babolat_pure_drive_2021" / "simulate" / "summary.json").read_text())
+    assert s["from_tip_cm"] == pytest.approx(12.5)
+    assert main(["simulate", str(path), "--from-tip-cm", "20"]) == 0        # the flag wins over the file
+    s = strict_json((workdir / "results" / "babolat_pure_drive_2021" / "simulate" / "summary.json").read_text())
+    assert s["from_tip_cm"] == pytest.approx(20)
+    assert main(["sweep", str(path)]) == 0
+    curve = read_csv(workdir / "results" / "babolat_pure_drive_2021" / "sweep" / "sweep.csv")
+    assert curve["from_tip_cm"].size == 21
+    assert np.allclose(np.diff(curve["from_tip_cm"]), np.diff(curve["from_tip_cm"])[0])   # evenly over the face

@@ -91,9 +91,26 @@ class FrameSweep:
         return (self.model.sheet.length - np.asarray(x, dtype=float)) * 100
 
 
-def frame_sweep(cfg: Config, v0: float | None = None, points: int = SWEEP_POINTS, threads: int = 2) -> FrameSweep:
-    """The sweep of a frame config at ``v0`` [m/s] (default: the config's ``model.params.v0``)."""
-    return sweep_model(frame_of(cfg), strung_face(cfg), cfg.params.v0 if v0 is None else float(v0), points, threads)
+def sweep_points(cfg: Config) -> int:
+    """Points of a frame config's sweep over the strung face: ``sweep.points`` if the config gives it, else 81."""
+    given = (cfg.raw.get("sweep") or {}).get("points")
+    return SWEEP_POINTS if given is None else int(cfg.sweep.points)
+
+
+def impact_from_butt(cfg: Config) -> float:
+    """A frame config's impact point [m from the butt]: ``simulation.from_tip_cm``, else the centre of the strings."""
+    from ..config.racket import face_centre_from_tip
+
+    length = cfg.racket.geometry.length
+    cm = (cfg.raw.get("simulation") or {}).get("from_tip_cm")
+    return length - (face_centre_from_tip(cfg.racket.head_size_in2) if cm is None else float(cm) / 100)
+
+
+def frame_sweep(cfg: Config, v0: float | None = None, points: int | None = None, threads: int = 2) -> FrameSweep:
+    """The sweep of a frame config at ``v0`` [m/s] (default: the config's ``model.params.v0``) over ``points``
+    points (default :func:`sweep_points`: the config's ``sweep.points``, else 81)."""
+    return sweep_model(frame_of(cfg), strung_face(cfg), cfg.params.v0 if v0 is None else float(v0),
+                       sweep_points(cfg) if points is None else points, threads)
 
 
 def sweep_model(model: FrameModel, face: tuple[float, float], v0: float, points: int = SWEEP_POINTS,

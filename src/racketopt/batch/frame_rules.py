@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import re
 
+from ..analysis.frame_study import SWEEP_POINTS as DEFAULT_SWEEP_POINTS, sweep_points
 from ..config import Config
 from ..config.frame_design import FRAME_CONSTRAINTS, FRAME_VARIABLES
 from ..config.frame_section import FRAME_KEYS, MAX_FRAME_STATE_SAMPLES, REGIONS
@@ -28,9 +29,6 @@ from ..config.racket_section import SPEC_KEYS
 
 #: The racket keys a frame is built from (the others are the lumped racket's geometry and ball).
 RACKET_FACTORS = ("string_tension_lb", "head_size_in2", "length_cm", "pattern")
-#: Points of a frame sweep without ``sweep.points`` (:data:`racketopt.analysis.frame_study.SWEEP_POINTS`).
-DEFAULT_SWEEP_POINTS = 81
-
 #: Every dotted key a frame base takes as a factor.
 FRAME_FACTOR_KEYS = frozenset(
     [f"racket.{k}" for k in RACKET_FACTORS] + [f"racket.spec.{k}" for k in SPEC_KEYS]
@@ -86,22 +84,6 @@ def frame_factor_problem(name) -> str:
             "model.frame.<key>, "
             "model.frame.stiffness_factors.<region>, simulation.from_tip_cm, sweep.points and the frame "
             "design's design.<section>.<key>")
-
-
-def sweep_points(cfg: Config) -> int:
-    """Points of a frame case's sweep over the strung face: ``sweep.points`` if the config gives it, else 81."""
-    given = (cfg.raw.get("sweep") or {}).get("points")
-    return DEFAULT_SWEEP_POINTS if given is None else int(cfg.sweep.points)
-
-
-def impact_from_butt(cfg: Config) -> float:
-    """The impact point of a frame case [m from the butt]: ``simulation.from_tip_cm``, else the centre of
-    the strings (as ``racketopt simulate`` without ``--from-tip-cm``)."""
-    from ..config.racket import face_centre_from_tip
-
-    length = cfg.racket.geometry.length
-    cm = (cfg.raw.get("simulation") or {}).get("from_tip_cm")
-    return length - (face_centre_from_tip(cfg.racket.head_size_in2) if cm is None else float(cm) / 100)
 
 
 def frame_case_problem(cfg: Config, run: str) -> tuple[str, str] | None:

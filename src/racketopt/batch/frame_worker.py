@@ -21,10 +21,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..analysis.frame_study import frame_impact, frame_sweep
+from ..analysis.frame_study import frame_impact, frame_sweep, impact_from_butt, sweep_points
 from ..config import Config
 from ..optimize.frame_solve import solve_frame
-from .frame_rules import impact_from_butt, sweep_points
 
 #: Why a number of an impact is missing: the ball was still on the strings when the window ended.
 NOT_RELEASED = "the ball had not left the strings by the end of the window (model.frame.window_ms)"

@@ -70,9 +70,9 @@ def _impact_point(cfg, args) -> float:
     if cfg.kind == "frame":
         if getattr(args, "p", None) is not None:
             raise BadInput(f"{cfg.source}: --p: the frame model places the impact by --from-tip-cm")
-        from ..config.racket import face_centre_from_tip
+        from ..analysis.frame_study import impact_from_butt
         length = cfg.racket.geometry.length
-        cm = face_centre_from_tip(cfg.racket.head_size_in2) * 100 if tip_cm is None else tip_cm
+        cm = (length - impact_from_butt(cfg)) * 100 if tip_cm is None else tip_cm  # else the config's point
         if not (np.isfinite(cm) and 0 <= cm <= length * 100):
             raise BadInput(f"{cfg.source}: --from-tip-cm: {cm!r} is not on the frame (0 to {length * 100:.1f} cm)")
         return length - cm / 100
