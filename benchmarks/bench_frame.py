@@ -235,7 +235,7 @@ def main(argv=None) -> int:
     timing, res = interleaved({
         "frame": lambda: frame_sweep(cfg, v0, POINTS, THREADS),
         "lumped": lambda: curve_for_config(lumped_cfg),
-        "contact": lambda: frame_runs._integrate(model, phi, v0, first, THREADS),
+        "contact": lambda: frame_runs._integrate(model, phi, np.full(phi.shape[1], v0), first, THREADS),
     }, args.repeat)
     frame_t = timing["frame"]
     rows.append(("frame sweep (6 modes, 2 thr)", frame_t, frame_t, "the reference of the next two"))
