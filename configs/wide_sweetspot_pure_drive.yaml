@@ -9,6 +9,7 @@ name: wide_sweetspot_pure_drive
 description: Widen the low-vibration zone over the centre of a Babolat Pure Drive's face at fixed mass.
 
 model:
+  kind: lumped                # the paper's lumped model on a real frame's spec sheet (a spec sheet alone gets the frame model)
   formulation: paper
   contact: unilateral
   contact_smoothing: 1.0e-4   # m, as in wide_sweetspot.yaml

@@ -50,11 +50,11 @@ def paper_config_path() -> Path:
     return PAPER_CONFIG
 
 
-#: A racket given by its spec sheet (a Babolat Pure Drive on a 27 in frame), unilateral contact with
+#: A racket given by its spec sheet (a Babolat Pure Drive on a 27 in frame) on the lumped model, unilateral contact with
 #: ball losses; ``{formulation}`` to fill in. Tests add their own sections after it.
 PURE_DRIVE_YAML = """
 name: pure_drive
-model: {{formulation: {formulation}, contact: unilateral, ball_restitution: 0.83}}
+model: {{kind: lumped, formulation: {formulation}, contact: unilateral, ball_restitution: 0.83}}
 racket:
   head_size_in2: 100
   pattern: 16x19

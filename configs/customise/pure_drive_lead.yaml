@@ -8,6 +8,7 @@ name: pure_drive_lead
 description: Widen the Pure Drive's low-vibration zone with at most 10 g of lead and the string tension.
 
 model:
+  kind: lumped                # the paper's lumped model on a real frame's spec sheet (a spec sheet alone gets the frame model)
   formulation: paper
   contact: linear
   params:

@@ -5,6 +5,8 @@ name: babolat_pure_drive_2021
 description: Babolat Pure Drive 2021 (100 in^2, 16x19), strung spec sheet.
 
 model:
+  kind: frame                 # a flexible frame, a lossy ball, the hand (docs/frame.md); --model lumped for the paper's
+  # the lumped model's keys, used with --model lumped (the frame model has its own ball and bed):
   formulation: paper          # the paper's equation (3); tip at the k2 end (docs/racket.md)
   contact: unilateral         # the ball can only push: rebound speed and e_A
   ball_restitution: 0.83      # ball on a head-clamped string bed, about 0.83 at 30 and 60 lb (Kawazoe)

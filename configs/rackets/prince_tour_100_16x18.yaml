@@ -3,8 +3,10 @@ name: prince_tour_100_16x18
 description: Prince Tour 100 16x18 (100 in^2), spec sheet.
 
 model:
-  formulation: paper
-  contact: unilateral
+  kind: frame                 # a flexible frame, a lossy ball, the hand (docs/frame.md); --model lumped for the paper's
+  # the lumped model's keys, used with --model lumped (the frame model has its own ball and bed):
+  formulation: paper          # the paper's equation (3); tip at the k2 end (docs/racket.md)
+  contact: unilateral         # the ball can only push: rebound speed and e_A
   ball_restitution: 0.83      # ball on a head-clamped string bed (Kawazoe)
   params:
     v0: 25.0                  # m/s, ball speed at impact (not on a spec sheet)

@@ -9,6 +9,7 @@ description: Single impacts across the face of a Babolat Pure Drive (2021) given
 
 base: ../rackets/babolat_pure_drive_2021.yaml
 run: simulate
+changes: {model.kind: lumped}   # the paper's lumped model on the catalogue frame (its p in m)
 
 design:
   grid:

@@ -44,6 +44,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from .params import PARAM_NAMES
 from .yamltree import Tree, choice, number, section
 
 KINDS = ("lumped", "frame")
@@ -104,10 +105,40 @@ class FrameSetup:
     hand_damping: float = HAND_DAMPING
 
 
+#: Keys of the ``model`` section that only the lumped model reads.
+LUMPED_MODEL_KEYS = ("formulation", "contact", "contact_smoothing", "ball_restitution")
+#: Objectives of the lumped model's design problems.
+LUMPED_OBJECTIVES = ("min_peak", "wide_sweet_spot", "place_sweet_spot", "robust")
+
+
+def lumped_mark(data: dict) -> str | None:
+    """The first key of a config tree that only the lumped model reads (``model.formulation``,
+    ``model.params.k1``, a lumped design variable or objective), or None: a config that names one
+    is written for the lumped model."""
+    model = data.get("model") if isinstance(data.get("model"), dict) else {}
+    for key in LUMPED_MODEL_KEYS:
+        if key in model:
+            return f"model.{key}"
+    params = model.get("params") if isinstance(model.get("params"), dict) else {}
+    for key in params:
+        if key != "v0":
+            return f"model.params.{key}"
+    design = data.get("design") if isinstance(data.get("design"), dict) else {}
+    variables = design.get("variables") if isinstance(design.get("variables"), dict) else {}
+    for key in variables:
+        if key in PARAM_NAMES:
+            return f"design.variables.{key}"
+    objective = design.get("objective") if isinstance(design.get("objective"), dict) else {}
+    if objective.get("name") in LUMPED_OBJECTIVES:
+        return "design.objective.name"
+    return None
+
+
 def parse_kind(tree: Tree, model: dict, has_sheet: bool) -> str:
-    """``model.kind``: as given, else ``lumped`` (a spec-sheet config too, until every command takes the frame)."""
+    """``model.kind``: as given; else ``frame`` for a racket given by its spec sheet, unless the config
+    names a key only the lumped model reads (:func:`lumped_mark`), and ``lumped`` otherwise."""
     if "kind" not in model:
-        return "lumped"
+        return "frame" if has_sheet and lumped_mark(tree.data) is None else "lumped"
     kind = choice(tree, "model.kind", model["kind"], KINDS)
     if kind == "frame" and not has_sheet:
         raise tree.error("model.kind", "the frame model needs a racket given by its spec sheet (racket.spec: mass_g, "
