@@ -192,3 +192,43 @@ def close(a, b) -> bool:
     if numbers(a):
         return b == pytest.approx(a, rel=1e-6, abs=1e-12)
     return a == b
+
+
+# ------------------------------------------------------------ validate: which model a config runs on, and why
+
+#: The catalogue Pure Drive's spec sheet with no model section: ``{model}`` to fill in.
+SHEET_ONLY = "name: sheet_only\n{model}racket: " + json.dumps(SHEET) + "\n"
+
+
+@pytest.mark.parametrize("model, words", [
+    ("", "frame model (a spec sheet without model.kind)"),
+    ("model: {kind: frame}\n", "frame model (model.kind: frame)"),
+    ("model: {kind: lumped}\n", "lumped model (model.kind: lumped)"),
+    ("model: {formulation: paper}\n",
+     "lumped model (model.formulation is the lumped model's; model.kind: frame for the frame)"),
+    ("model: {params: {v0: 25.0, c: 2.0}}\n",
+     "lumped model (model.params.c is the lumped model's; model.kind: frame for the frame)"),
+])
+def test_validate_says_which_model_a_config_runs_on_and_why(tmp_path, capsys, model, words):
+    path = tmp_path / "racket.yaml"
+    path.write_text(SHEET_ONLY.replace("{model}", model))
+    assert main(["validate", str(path)]) == 0
+    assert f"racket.yaml: ok; {words}; " in capsys.readouterr().out
+
+
+def test_validate_says_a_config_without_a_sheet_is_lumped_for_want_of_one(tmp_path, capsys):
+    sheet = {k: v for k, v in SHEET.items() if k != "spec"}
+    path = tmp_path / "plain.yaml"
+    path.write_text("name: plain\nmodel: {formulation: paper}\nracket: " + json.dumps(sheet) + "\n")
+    assert main(["validate", str(path)]) == 0
+    assert "plain.yaml: ok; lumped model (no spec sheet: the frame model needs racket.spec); " \
+        in capsys.readouterr().out
+
+
+def test_validate_of_every_catalogue_config_names_the_frame_model(capsys):
+    # issue 21: the catalogue runs on the frame model (its lumped keys are kept for --model lumped)
+    paths = sorted((ROOT / "configs" / "rackets").glob("*.yaml"))
+    assert len(paths) == 8
+    for path in paths:
+        assert main(["validate", str(path)]) == 0
+        assert f"{path.name}: ok; frame model (model.kind: frame); racket held" in capsys.readouterr().out

@@ -29,7 +29,7 @@ EXAMPLE = ROOT / "configs" / "customise" / "pure_drive_lead.yaml"
 
 @pytest.fixture(scope="module")
 def frame():
-    return load(PURE_DRIVE)
+    return load(PURE_DRIVE).with_changes({"model.kind": "lumped"})  # the catalogue frame on the lumped model
 
 
 @pytest.mark.parametrize("position", ["12_oclock", "3_9_oclock", "throat", "handle", "butt_cap", "10_2_oclock"])
@@ -138,6 +138,7 @@ def test_the_symbolic_path_gives_the_numeric_numbers(frame):
 
 def _with_design(design: dict, racket: bool = True, **extra_racket) -> str:
     data = yaml.safe_load(PURE_DRIVE.read_text())
+    data["model"]["kind"] = "lumped"  # the lumped model's customisation (the catalogue says kind: frame)
     if not racket:
         data.pop("racket")
     else:

@@ -11,7 +11,7 @@ import textwrap
 import pytest
 
 from racketopt.config import ConfigError, loads
-from racketopt.config.frame_section import FrameSetup
+from racketopt.config.frame_section import FrameSetup, lumped_mark
 
 SOURCE = "frame.yaml"
 
@@ -62,9 +62,42 @@ def refused(text: str) -> ConfigError:
     return exc
 
 
-def test_kind_defaults_to_lumped_even_with_a_spec_sheet():
+def test_a_spec_sheet_without_a_kind_gets_the_frame_model():
     cfg = loads(edit("  kind: frame\n", ""), source=SOURCE)
+    assert cfg.kind == "frame" and cfg.frame == FrameSetup()
+    assert cfg.frame == loads(BASE, source=SOURCE).frame
+
+
+@pytest.mark.parametrize("old, new", [
+    ("  kind: frame\n", "  formulation: paper\n"), ("  kind: frame\n", "  contact: linear\n"),
+    ("  kind: frame\n", "  contact_smoothing: 1.0e-4\n"),
+    ("  kind: frame\n", "  contact: unilateral\n  ball_restitution: 0.83\n"),
+    ("  kind: frame\n  params: {v0: 25.0}\n", "  params: {v0: 25.0, c: 2.0}\n")])
+def test_a_spec_sheet_with_a_key_of_the_lumped_model_stays_lumped(old, new):
+    cfg = loads(edit(old, new), source=SOURCE)
     assert cfg.kind == "lumped" and cfg.frame is None
+
+
+@pytest.mark.parametrize("design", [
+    "design:\n  objective: {name: min_peak, p: 0.0}\n  variables: {k2: [1.0e+5, 3.0e+5]}\n",
+    "design:\n  objective: {name: min_peak, p: 0.0}\n  variables: {string_tension_lb: [45, 60]}\n",
+])
+def test_a_spec_sheet_with_a_lumped_design_problem_stays_lumped(design):
+    cfg = loads(edit("  kind: frame\n", "") + design, source=SOURCE)
+    assert cfg.kind == "lumped" and cfg.design is not None and cfg.frame_design is None
+
+
+def test_without_a_spec_sheet_a_config_without_a_kind_is_lumped():
+    cfg = loads(edit("  kind: frame  #<-\n", "", NO_SHEET), source=SOURCE)
+    assert cfg.kind == "lumped" and cfg.frame is None
+
+
+def test_an_explicit_kind_wins_over_the_rule():
+    # lumped on a bare spec sheet; frame beside the lumped model's keys (a catalogue file's, for --model lumped)
+    assert loads(edit("  kind: frame\n", "  kind: lumped\n"), source=SOURCE).kind == "lumped"
+    text = edit("  kind: frame\n", "  kind: frame\n  formulation: paper\n  contact: unilateral\n"
+                "  ball_restitution: 0.83\n")
+    assert loads(text, source=SOURCE).kind == "frame"
 
 
 def test_kind_frame_takes_the_documented_defaults():
@@ -168,7 +201,8 @@ def test_a_bad_frame_value_is_one_line_naming_its_key(case, body, key):
     assert exc.line == marked_line(text), str(exc)
 
 
-@pytest.mark.parametrize("kind", ["  kind: lumped\n", ""], ids=["kind lumped", "kind not given"])
+@pytest.mark.parametrize("kind", ["  kind: lumped\n", "  formulation: paper\n"],
+                         ids=["kind lumped", "kind not given, a lumped key"])
 def test_a_frame_section_without_the_frame_kind_is_refused(kind):
     text = framed("hand: free  #<-", kind)
     exc = refused(text)
@@ -181,7 +215,7 @@ def test_the_frame_takes_ball_speeds_of_a_tennis_court(v0):
     exc = refused(text)
     assert exc.key == "model.params.v0" and exc.line == marked_line(text) and "m/s" in exc.message
     # the lumped model takes any positive speed
-    assert loads(edit("  kind: frame\n", "", text), source=SOURCE).params.v0 == float(v0)
+    assert loads(edit("  kind: frame\n", "  kind: lumped\n", text), source=SOURCE).params.v0 == float(v0)
 
 
 # the edges of every range are taken (the ranges are not tighter than written)
@@ -217,3 +251,41 @@ def test_samples_resolve_the_shortest_contact():
     exc = refused(framed("window_ms: 500"))
     assert exc.key == "model.frame.samples" and "2,000" in exc.message
     assert loads(framed("window_ms: 500\nsamples: 2000"), source=SOURCE).frame.window == pytest.approx(0.5)
+
+
+# --------------------------------------------------------------- which model a config without a kind gets
+
+@pytest.mark.parametrize("data, mark", [
+    ({"model": {"formulation": "paper"}}, "model.formulation"),
+    ({"model": {"contact": "linear"}}, "model.contact"),
+    ({"model": {"contact_smoothing": 1e-4}}, "model.contact_smoothing"),
+    ({"model": {"ball_restitution": 0.83}}, "model.ball_restitution"),
+    ({"model": {"params": {"v0": 25.0, "c": 2.0}}}, "model.params.c"),
+    ({"design": {"variables": {"k2": [1e5, 3e5]}}}, "design.variables.k2"),
+    ({"design": {"variables": {"I": [0.01, 0.02]}}}, "design.variables.I"),
+    ({"design": {"objective": {"name": "min_peak"}}}, "design.objective.name"),
+    ({"design": {"objective": {"name": "wide_sweet_spot"}}}, "design.objective.name"),
+    ({"design": {"objective": {"name": "place_sweet_spot"}}}, "design.objective.name"),
+    ({"design": {"objective": {"name": "robust"}}}, "design.objective.name"),
+])
+def test_each_key_only_the_lumped_model_reads_is_a_lumped_mark(data, mark):
+    assert lumped_mark(data) == mark
+
+
+@pytest.mark.parametrize("data", [
+    {}, {"model": None}, {"model": {"params": {"v0": 25.0}}}, {"model": {"frame": {"hand": "free"}}},
+    {"design": {"objective": {"name": "worst_vibration"},
+                "variables": {"lead_g": {"12_oclock": [0, 3]}, "string_tension_lb": [45, 60], "mass_tilt": [-1, 1]}}},
+    {"model": "text", "design": ["not", "a", "section"]},
+])
+def test_the_frame_models_keys_and_bad_sections_are_no_lumped_mark(data):
+    # the frame's own design problem, v0 (both models read it), and sections that are not mappings
+    # (refused later by the parser, naming their key) leave a spec-sheet config on the frame
+    assert lumped_mark(data) is None
+
+
+def test_a_frame_design_problem_on_a_spec_sheet_gets_the_frame():
+    design = ("design:\n  objective: {name: worst_vibration, zone_from_tip_cm: [12, 22]}\n"
+              "  variables: {string_tension_lb: [45, 60]}\n")
+    cfg = loads(edit("  kind: frame\n", "") + design, source=SOURCE)
+    assert cfg.kind == "frame" and cfg.frame_design is not None and cfg.design is None

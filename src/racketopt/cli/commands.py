@@ -146,12 +146,15 @@ def _apply_flags(cfg, args):
 def cmd_validate(args) -> int:
     """What a run checks before its work, without the work: the config, and a design problem's hits
     placed on its racket (as ``solve`` and ``pareto`` do first)."""
+    from ..config.frame_section import kind_reason
     from ..optimize.robust import check_robust
 
     cfg = _load(args.config, args)
     check_robust(cfg)
-    parts = [f"{cfg.source}: ok", f"{cfg.spec.formulation} formulation", f"{cfg.spec.contact} contact"] \
-        if cfg.kind == "lumped" else [f"{cfg.source}: ok", f"frame model, racket {cfg.frame.hand}"]
+    why = kind_reason(cfg.raw, cfg.kind, cfg.racket is not None and cfg.racket.spec is not None)
+    parts = [f"{cfg.source}: ok", f"{cfg.kind} model ({why})"]
+    parts += [f"{cfg.spec.formulation} formulation", f"{cfg.spec.contact} contact"] if cfg.kind == "lumped" \
+        else [f"racket {cfg.frame.hand}"]
     if cfg.design is not None:
         d = cfg.design
         parts.append(f"design problem {d.objective.name} over {', '.join(v.name for v in d.variables)}")

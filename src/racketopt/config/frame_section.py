@@ -44,6 +44,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from .design import OBJECTIVES as LUMPED_OBJECTIVES
 from .params import PARAM_NAMES
 from .yamltree import Tree, choice, number, section
 
@@ -107,8 +108,6 @@ class FrameSetup:
 
 #: Keys of the ``model`` section that only the lumped model reads.
 LUMPED_MODEL_KEYS = ("formulation", "contact", "contact_smoothing", "ball_restitution")
-#: Objectives of the lumped model's design problems.
-LUMPED_OBJECTIVES = ("min_peak", "wide_sweet_spot", "place_sweet_spot", "robust")
 
 
 def lumped_mark(data: dict) -> str | None:
@@ -132,6 +131,28 @@ def lumped_mark(data: dict) -> str | None:
     if objective.get("name") in LUMPED_OBJECTIVES:
         return "design.objective.name"
     return None
+
+
+def kind_reason(data: dict, kind: str, has_sheet: bool) -> str:
+    """Why a config runs on the model ``kind``, in words for ``validate`` (the rule of :func:`parse_kind`).
+
+    Parameters
+    ----------
+    data : dict
+        The config's tree as plain data (``Config.raw``).
+    kind : str
+        The model it runs on (``Config.kind``).
+    has_sheet : bool
+        Whether its racket is given by a spec sheet (``racket.spec``).
+    """
+    model = data.get("model") if isinstance(data.get("model"), dict) else {}
+    if "kind" in model:
+        return f"model.kind: {kind}"
+    if kind == "frame":
+        return "a spec sheet without model.kind"
+    if not has_sheet:
+        return "no spec sheet: the frame model needs racket.spec"
+    return f"{lumped_mark(data)} is the lumped model's; model.kind: frame for the frame"
 
 
 def parse_kind(tree: Tree, model: dict, has_sheet: bool) -> str:
