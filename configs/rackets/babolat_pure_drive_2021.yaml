@@ -1,6 +1,7 @@
 # Babolat Pure Drive (2021), given by its published strung spec sheet instead of lumped
-# parameters: racketopt computes m1, m2, m3, I, k1, k2 and k3 from it in closed form
-# (docs/racket.md); c, l1 and l2 keep the paper's values. A stiff frame of medium weight.
+# parameters: the frame model fits a flexible frame to it (docs/frame.md); with --model lumped
+# racketopt computes m1, m2, m3, I, k1, k2 and k3 from it in closed form (docs/racket.md), c, l1
+# and l2 keeping the paper's values. A stiff frame of medium weight.
 name: babolat_pure_drive_2021
 description: Babolat Pure Drive 2021 (100 in^2, 16x19), strung spec sheet.
 

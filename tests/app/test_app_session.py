@@ -88,7 +88,9 @@ def test_lead_and_tension_change_the_lumped_racket_and_a_save_keeps_them(tmp_pat
     from racketopt.config.racket import mass_properties
 
     monkeypatch.chdir(tmp_path)  # the working folder: a save stays in it
-    s = ExplorerSession.from_path(ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml")
+    # the catalogue frame on the lumped model (the file says kind: frame)
+    s = ExplorerSession(ro.load_config(ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml")
+                        .with_changes({"model.kind": "lumped"}), tmp_path)
     knobs = s.customisation_knobs()
     assert knobs["lead_g.12_oclock"] == 0.0 and knobs["string_tension_lb"] == pytest.approx(55.0)
     assert s.set_custom("lead_g.butt_cap", 4.0) == (True, "")

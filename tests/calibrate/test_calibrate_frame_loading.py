@@ -116,7 +116,9 @@ def test_a_bad_frame_file_is_one_line_exit_2_nothing_written(case, text, key, wo
 
 def test_a_lumped_file_with_a_frame_template_points_to_the_frames_fit(tmp_path, capsys):
     frame_cfg = tmp_path / "frame.yaml"
-    frame_cfg.write_text(PURE_DRIVE.read_text().replace("model:\n", "model:\n  kind: frame\n", 1))
+    text = PURE_DRIVE.read_text()
+    assert "\n  kind: frame " in text  # the catalogue's files are frame configs
+    frame_cfg.write_text(text)
     path = tmp_path / "lumped.yaml"
     path.write_text(textwrap.dedent(f"""\
         name: lumped_with_frame

@@ -174,8 +174,9 @@ def test_lumped_from_tip_cm_is_the_equivalent_p(tmp_path, capsys):
     # the paper's l1 = 0.2 m), and from_butt = G - p, so p = G - (L - from_tip) = from_tip - l1 = -3 cm
     length, l1 = LENGTH_CM / 100, 0.2
     p = (length - l1) - (length - 0.17)
-    assert main(["simulate", str(CONFIG), "--from-tip-cm", "17", "--out", str(tmp_path / "tip")]) == 0
-    assert main(["simulate", str(CONFIG), "--p", repr(p), "--out", str(tmp_path / "p")]) == 0
+    lumped = ["--model", "lumped"]  # the catalogue says kind: frame
+    assert main(["simulate", str(CONFIG), *lumped, "--from-tip-cm", "17", "--out", str(tmp_path / "tip")]) == 0
+    assert main(["simulate", str(CONFIG), *lumped, "--p", repr(p), "--out", str(tmp_path / "p")]) == 0
     capsys.readouterr()
     by_tip, by_p = (strict_json((tmp_path / d / "summary.json").read_text()) for d in ("tip", "p"))
     assert by_tip["p"] == pytest.approx(-0.03, abs=1e-12) and by_tip["p_from_tip_cm"] == pytest.approx(17)

@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import pytest
+import yaml
 
 from racketopt.analysis.modal import modes
 from racketopt.cli import main
@@ -14,7 +15,7 @@ from racketopt.config import load
 from racketopt.units import SUMMARY
 
 ROOT = Path(__file__).resolve().parents[2]
-#: A catalogue frame given by its spec sheet.
+#: A catalogue frame given by its spec sheet (model.kind: frame).
 FRAME = ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml"
 #: The keys the issue names, and those racketopt adds (geometry: racket section or default; messages).
 ISSUE_KEYS = {"mass_g", "balance_cm", "points_head_light", "swingweight_kgcm2", "recoilweight_kgcm2", "mgr_over_i",
@@ -27,8 +28,26 @@ SUMMARY_KEYS = ["p", "peak_to_peak", "alpha_max", "alpha_min", "t_alpha_max", "t
 
 
 @pytest.fixture(scope="module")
-def pure_drive():
-    return FRAME
+def pure_drive(tmp_path_factory):
+    """The catalogue frame on the lumped model (the file says kind: frame; these tests are of the lumped spec)."""
+    data = yaml.safe_load(FRAME.read_text())
+    data["model"]["kind"] = "lumped"
+    path = tmp_path_factory.mktemp("spec") / FRAME.name
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_spec_of_a_catalogue_file_is_the_frame_models(capsys):
+    # issue 21: the catalogue runs on the frame model, so its spec is the frame's: the free frame's modes and the
+    # node of its first (analysis/frame_study.frame_of), not the lumped parameters
+    from racketopt.analysis.frame_study import frame_of
+
+    assert main(["spec", str(FRAME), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    model = frame_of(load(FRAME))
+    assert data["model"] == "frame" and "params" not in data
+    assert data["frequencies_hz"] == pytest.approx(model.modes.frequencies_hz[:3], rel=1e-9)
+    assert data["node_from_tip_cm"] == pytest.approx(model.node_from_tip() * 100, rel=1e-9)
 
 
 def test_spec_json_is_one_object_with_the_issue_keys(pure_drive, capsys):

@@ -72,9 +72,13 @@ def test_a_spec_sheet_without_a_kind_gets_the_frame_model():
     ("  kind: frame\n", "  formulation: paper\n"), ("  kind: frame\n", "  contact: linear\n"),
     ("  kind: frame\n", "  contact_smoothing: 1.0e-4\n"),
     ("  kind: frame\n", "  contact: unilateral\n  ball_restitution: 0.83\n"),
-    ("  kind: frame\n  params: {v0: 25.0}\n", "  params: {v0: 25.0, c: 2.0}\n")])
+    ("  kind: frame\n  params: {v0: 25.0}\n", "  params: {v0: 25.0, c: 2.0}\n"),
+    ("name: frame_section\n", "name: frame_section\nsimulation: {duration: 0.01, samples: 1001, window: 0.005}\n"),
+    ("name: frame_section\n", "name: frame_section\nsweep: {points: 11}\n")])
 def test_a_spec_sheet_with_a_key_of_the_lumped_model_stays_lumped(old, new):
-    cfg = loads(edit(old, new), source=SOURCE)
+    # the frame model reads none of these (its integrator and sweep are model.frame's and its face's)
+    text = edit(old, new) if "kind" in old else edit("  kind: frame\n", "", edit(old, new))
+    cfg = loads(text, source=SOURCE)
     assert cfg.kind == "lumped" and cfg.frame is None
 
 
@@ -261,6 +265,9 @@ def test_samples_resolve_the_shortest_contact():
     ({"model": {"contact_smoothing": 1e-4}}, "model.contact_smoothing"),
     ({"model": {"ball_restitution": 0.83}}, "model.ball_restitution"),
     ({"model": {"params": {"v0": 25.0, "c": 2.0}}}, "model.params.c"),
+    ({"simulation": {"duration": 0.01, "samples": 1001}}, "simulation.duration"),
+    ({"simulation": {"from_tip_cm": 17.0}}, "simulation.from_tip_cm"),
+    ({"sweep": {"points": 11}}, "sweep.points"),
     ({"design": {"variables": {"k2": [1e5, 3e5]}}}, "design.variables.k2"),
     ({"design": {"variables": {"I": [0.01, 0.02]}}}, "design.variables.I"),
     ({"design": {"objective": {"name": "min_peak"}}}, "design.objective.name"),
@@ -276,7 +283,7 @@ def test_each_key_only_the_lumped_model_reads_is_a_lumped_mark(data, mark):
     {}, {"model": None}, {"model": {"params": {"v0": 25.0}}}, {"model": {"frame": {"hand": "free"}}},
     {"design": {"objective": {"name": "worst_vibration"},
                 "variables": {"lead_g": {"12_oclock": [0, 3]}, "string_tension_lb": [45, 60], "mass_tilt": [-1, 1]}}},
-    {"model": "text", "design": ["not", "a", "section"]},
+    {"model": "text", "design": ["not", "a", "section"]}, {"simulation": {}, "sweep": None},
 ])
 def test_the_frame_models_keys_and_bad_sections_are_no_lumped_mark(data):
     # the frame's own design problem, v0 (both models read it), and sections that are not mappings

@@ -86,6 +86,7 @@ def test_a_window_in_cm_from_the_tip_is_the_window_in_m_on_the_frame():
 
     root = Path(__file__).resolve().parents[2]
     data = yaml.safe_load((root / "configs" / "rackets" / "babolat_pure_drive_2021.yaml").read_text())
+    data["model"]["kind"] = "lumped"  # the lumped model's design problem (the catalogue says kind: frame)
     data["design"] = {"variables": {"k2": [1e5, 4e5]}, "objective": {"name": "min_peak", "p": 0.0},
                       "constraints": {"sweet_spot_window": [{"kind": "vibration", "from_tip_cm": 20.0,
                                                              "within_cm": 2.0}]}}

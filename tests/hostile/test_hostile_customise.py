@@ -23,6 +23,13 @@ def _edited(tmp_path, source: Path, edit) -> Path:
     return path
 
 
+def _lumped_design(data: dict, design: dict) -> None:
+    """``design`` on the catalogue frame run on the lumped model (robust objectives are the lumped model's;
+    the catalogue file says kind: frame)."""
+    data["model"]["kind"] = "lumped"
+    data["design"] = design
+
+
 HOSTILE_DESIGNS = {
     "lead_nan": (lambda d: d["design"]["variables"]["lead_g"].update({"12_oclock": [0, float("nan")]}), "finite"),
     "lead_huge": (lambda d: d["design"]["variables"]["lead_g"].update({"12_oclock": [0, 1e300]}), "at most"),
@@ -63,15 +70,15 @@ HOSTILE_ROBUST = {
 @pytest.mark.parametrize("name", HOSTILE_ROBUST)
 def test_hostile_robust_objectives_are_refused(tmp_path, capsys, name, refused):
     objective, words = HOSTILE_ROBUST[name]
-    path = _edited(tmp_path, FRAME, lambda d: d.update({"design": {"variables": {"k2": [1e5, 4e5]},
-                                                                   "objective": objective}}))
+    path = _edited(tmp_path, FRAME, lambda d: _lumped_design(d, {"variables": {"k2": [1e5, 4e5]},
+                                                                 "objective": objective}))
     err = refused(["solve", path], capsys, tmp_path / "out")
     assert words in err and "design.objective" in err
 
 
 def test_a_robust_hit_distribution_keeps_the_line_of_its_key(tmp_path, capsys, refused):
-    path = _edited(tmp_path, FRAME, lambda d: d.update({"design": {"variables": {"k2": [1e5, 4e5]}, "objective": {
-        "name": "robust", "quantity": "vibration", "hits": {"from_tip_cm": {"mean": 17, "sd": "wide"}}}}}))
+    path = _edited(tmp_path, FRAME, lambda d: _lumped_design(d, {"variables": {"k2": [1e5, 4e5]}, "objective": {
+        "name": "robust", "quantity": "vibration", "hits": {"from_tip_cm": {"mean": 17, "sd": "wide"}}}}))
     err = refused(["solve", path], capsys, tmp_path / "out")
     assert "design.objective.hits.from_tip_cm.sd" in err and "edited.yaml:" in err
 

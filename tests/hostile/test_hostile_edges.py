@@ -33,6 +33,7 @@ def _write(tmp_path: Path, data: dict, name: str = "edge.yaml") -> Path:
 
 def test_validate_refuses_robust_hits_off_the_face_as_solve_does(tmp_path, capsys, one_line):
     data = yaml.safe_load(FRAME.read_text())
+    data["model"]["kind"] = "lumped"  # a robust objective is the lumped model's (the catalogue says kind: frame)
     data["design"] = {"variables": {"k2": [1e5, 4e5]}, "objective": {
         "name": "robust", "quantity": "vibration", "hits": {"from_tip_cm": {"mean": 60.0, "sd": 2.0}}}}
     path = _write(tmp_path, data)
@@ -46,7 +47,7 @@ def test_validate_refuses_robust_hits_off_the_face_as_solve_does(tmp_path, capsy
 def test_spec_of_a_sheet_at_the_model_s_floor_exits_3_as_sweep_does(tmp_path, capsys):
     racket = {"head_size_in2": 100, "pattern": "16x19", "string_tension_lb": 55,
               "spec": {"mass_g": 318, "balance_cm": 33.0, "swingweight_kgcm2": 260.9195724, "ra": 71}}
-    path = _write(tmp_path, {"name": "floor", **TINY, "racket": racket})
+    path = _write(tmp_path, {"name": "floor", "model": {"kind": "lumped"}, **TINY, "racket": racket})  # the lumped floor
     code = main(["spec", str(path)])
     captured = capsys.readouterr()
     assert code == 3 and "vibration sweet spot" in captured.out

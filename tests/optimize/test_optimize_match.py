@@ -100,9 +100,14 @@ def test_match_writes_recipe_json_and_a_config_every_command_accepts(pair, tmp_p
     assert "add " in recipe and "| mass_g [g] | 332.00 |" in recipe
     data = json.loads((out / "match.json").read_text())
     assert data["status"] == "matched" and data["provenance"]["config"]["name"] == "babolat_pure_drive_2021"
+    # the catalogue's frames give a frame config (kind: frame, the lead on racket.lead_g): its discretised frame
+    # weighs what the recipe says
+    from racketopt.analysis.frame_study import frame_of
+
     matched = load(out / "matched.yaml")
-    props = mass_properties(matched.params, matched.racket.geometry)
-    assert props.mass * 1000 == pytest.approx(data["numbers"]["matched"]["mass_g"], rel=1e-9)
+    assert matched.kind == "frame"
+    props = frame_of(matched).mass_properties()
+    assert props["mass"] * 1000 == pytest.approx(data["numbers"]["matched"]["mass_g"], rel=1e-9)
     assert main(["validate", str(out / "matched.yaml")]) == 0
 
 

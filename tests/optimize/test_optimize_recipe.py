@@ -25,6 +25,7 @@ PURE_DRIVE = ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml"
 
 def _problem(variables: dict, constraints: dict | None = None, objective=None, **solver) -> str:
     data = yaml.safe_load(PURE_DRIVE.read_text())
+    data["model"]["kind"] = "lumped"  # the lumped model's customisation (the catalogue says kind: frame)
     data["model"].pop("ball_restitution")
     data["model"]["contact"] = "linear"
     data["name"] = "small_customisation"

@@ -110,14 +110,22 @@ class FrameSetup:
 LUMPED_MODEL_KEYS = ("formulation", "contact", "contact_smoothing", "ball_restitution")
 
 
+#: Sections only the lumped model reads (its integrator and impact point in m; its sweep): the frame
+#: model has its own (``model.frame``, the face of its spec sheet).
+LUMPED_SECTIONS = ("simulation", "sweep")
+
+
 def lumped_mark(data: dict) -> str | None:
     """The first key of a config tree that only the lumped model reads (``model.formulation``,
-    ``model.params.k1``, a lumped design variable or objective), or None: a config that names one
-    is written for the lumped model."""
+    ``model.params.k1``, ``simulation.duration``, a lumped design variable or objective), or None:
+    a config that names one is written for the lumped model."""
     model = data.get("model") if isinstance(data.get("model"), dict) else {}
     for key in LUMPED_MODEL_KEYS:
         if key in model:
             return f"model.{key}"
+    for name in LUMPED_SECTIONS:
+        if isinstance(data.get(name), dict) and data[name]:
+            return f"{name}.{next(iter(data[name]))}"
     params = model.get("params") if isinstance(model.get("params"), dict) else {}
     for key in params:
         if key != "v0":
