@@ -117,7 +117,7 @@ def test_a_continuous_speed_and_position():
 
 SMALL = """
 name: small
-model: {formulation: reciprocal, contact: unilateral, ball_restitution: 0.83}
+model: {kind: lumped, formulation: reciprocal, contact: unilateral, ball_restitution: 0.83}
 racket: {head_size_in2: 100, pattern: 16x19, string_tension_lb: 55,
          spec: {mass_g: 318, balance_cm: 33.0, swingweight_kgcm2: 320, ra: 71}}
 simulation: {duration: 0.01, samples: 1001}

@@ -27,7 +27,7 @@ LENGTH_CM = 27 * 2.54
 
 PURE_DRIVE = """
 name: pure_drive
-model: {contact: unilateral}
+model: {kind: lumped, contact: unilateral}   # the lumped spec sheet (a spec sheet alone gets the frame)
 racket:
   head_size_in2: 100
   pattern: 16x19

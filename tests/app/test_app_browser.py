@@ -94,8 +94,15 @@ RACKET = ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml"
 
 
 @pytest.fixture(scope="module")
-def racket_page(browser):
-    with contextlib.closing(_serve(RACKET)) as served:  # the server stops with the fixture
+def racket_page(browser, tmp_path_factory):
+    """The lumped model's page of the catalogue frame (the file says kind: frame: a copy says lumped)."""
+    import yaml
+
+    data = yaml.safe_load(RACKET.read_text())
+    data["model"]["kind"] = "lumped"
+    lumped = tmp_path_factory.mktemp("lumped") / RACKET.name
+    lumped.write_text(yaml.safe_dump(data, sort_keys=False))
+    with contextlib.closing(_serve(lumped)) as served:  # the server stops with the fixture
         yield from _open(browser, next(served))
 
 

@@ -70,7 +70,7 @@ def test_choose_point_clips_to_the_rod(session):
 
 def test_a_racket_config_is_shown_in_cm_from_the_tip(tmp_path):
     path = tmp_path / "pd.yaml"
-    path.write_text("model: {contact: unilateral, ball_restitution: 0.83}\n"
+    path.write_text("model: {kind: lumped, contact: unilateral, ball_restitution: 0.83}\n"
                     "racket: {head_size_in2: 100, pattern: 16x19, string_tension_lb: 55,\n"
                     "         spec: {mass_g: 318, balance_cm: 33.0, swingweight_kgcm2: 320, ra: 71}}\n")
     s = ExplorerSession.from_path(path)

@@ -10,10 +10,11 @@ from racketopt.calibrate.template import config_data
 from racketopt.config import from_dict, load
 
 ROOT = Path(__file__).resolve().parents[2]
+PURE_DRIVE = ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml"
 
 
 def test_a_racket_template_gives_the_fitted_racket_its_frame_without_the_spec_sheet():
-    template = load(ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml")
+    template = load(PURE_DRIVE).with_changes({"model.kind": "lumped"})  # a lumped fit's template
     fitted_params = template.params.replace(k2=template.params.k2 * 1.1, c=15.0)
     data = config_data(template, "pd_fitted", "fitted", template.spec, 1e-5, fitted_params)
     assert "spec" not in data["racket"] and data["racket"]["head_size_in2"] == 100
@@ -26,7 +27,7 @@ def test_a_racket_template_gives_the_fitted_racket_its_frame_without_the_spec_sh
 
 
 def test_a_fitted_rod_that_leaves_the_frame_drops_the_racket_section():
-    template = load(ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml")
+    template = load(PURE_DRIVE).with_changes({"model.kind": "lumped"})  # a lumped fit's template
     longer = template.params.replace(l1=0.5)  # the rod would stick out beyond the tip
     data = config_data(template, "pd_fitted", "fitted", template.spec, 1e-5, longer)
     assert "racket" not in data

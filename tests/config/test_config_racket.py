@@ -128,7 +128,7 @@ def test_mgr_over_i_about_the_butt_matches_the_forum_formula():
 
 @pytest.mark.parametrize("path", CATALOGUE, ids=lambda p: p.stem)
 def test_catalogue_round_trip_gives_back_the_spec_sheet(path):
-    cfg = load(path)
+    cfg = load(path).with_changes({"model.kind": "lumped"})  # the lumped model's closed form of the sheet
     sheet, g = cfg.racket.spec, cfg.racket.geometry
     props = mass_properties(cfg.params, g)
     assert props.mass * 1e3 == pytest.approx(sheet.mass_g, rel=1e-9)
@@ -146,7 +146,9 @@ def test_catalogue_round_trip_gives_back_the_spec_sheet(path):
 
 @pytest.mark.parametrize("path", CATALOGUE, ids=lambda p: p.stem)
 def test_catalogue_frames_have_the_documented_model(path):
-    cfg = load(path)
+    # the frame model (issue 21), and the lumped model's keys for --model lumped
+    assert load(path).kind == "frame"
+    cfg = load(path).with_changes({"model.kind": "lumped"})
     assert (cfg.spec.formulation, cfg.spec.contact, cfg.spec.ball_restitution) == ("paper", "unilateral", 0.83)
     assert 0.0 < cfg.params.I and cfg.params.m3 > 0 and cfg.params.m2 > 0
 

@@ -79,7 +79,7 @@ def test_an_absolute_path_inside_the_working_folder_saves(explorer, tmp_path):
 
 #: A spec sheet that validates at the swingweight floor of its mass and balance: I = 6e-19 kg m^2, k2 = 6e-12 N/m.
 AT_THE_FLOOR = """name: at_the_floor
-model: {formulation: paper, contact: unilateral, params: {v0: 25.0}}
+model: {kind: lumped, formulation: paper, contact: unilateral, params: {v0: 25.0}}
 racket:
   head_size_in2: 100
   pattern: 16x19

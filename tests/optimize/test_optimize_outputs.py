@@ -23,7 +23,7 @@ ONE_VAR = {"name": "one_variable", "model": {"formulation": "paper", "contact": 
 
 PURE_DRIVE_MOVE = """
 name: pd_move
-model: {contact: unilateral, contact_smoothing: 1.0e-4}
+model: {kind: lumped, contact: unilateral, contact_smoothing: 1.0e-4}
 racket:
   string_tension_lb: 55
   spec: {mass_g: 318, balance_cm: 33.0, swingweight_kgcm2: 320, ra: 71}

@@ -65,7 +65,8 @@ def test_the_cvar_of_a_normal_is_its_closed_form():
 
 def test_the_model_is_homogeneous_in_the_ball_speed():
     """The shortcut of the NLP: every quantity at speed v is v / v0 times the one at v0 (exact contact)."""
-    cfg = loads((ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml").read_text(), "pd.yaml")
+    cfg = loads((ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml").read_text(), "pd.yaml").with_changes(
+        {"model.kind": "lumped"})  # the lumped model's shortcut
     p = np.array([-0.08, -0.02, 0.05])
     from racketopt.config.robust import Robust
 
