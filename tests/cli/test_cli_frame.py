@@ -233,3 +233,17 @@ def test_validate_of_every_catalogue_config_names_the_frame_model(capsys):
     for path in paths:
         assert main(["validate", str(path)]) == 0
         assert f"{path.name}: ok; frame model (model.kind: frame); racket held" in capsys.readouterr().out
+
+
+def test_a_study_on_the_catalogue_runs_on_the_lumped_model_its_changes_name(tmp_path, capsys):
+    # configs/studies/pure_drive_face.yaml: the catalogue frame (kind: frame) as the base of a lumped study
+    # (changes: {model.kind: lumped}); made tiny, its two impacts run (batch does not take the frame yet)
+    data = yaml.safe_load((ROOT / "configs" / "studies" / "pure_drive_face.yaml").read_text())
+    assert data["changes"] == {"model.kind": "lumped"}
+    data["base"] = str(ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml")
+    data["changes"].update({"simulation.duration": 0.01, "simulation.samples": 1001, "simulation.window": 0.005})
+    data["design"]["grid"]["simulation.p"]["points"] = 2
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert main(["batch", str(path), "--out", str(tmp_path / "out"), "--workers", "0"]) == 0, capsys.readouterr().err
+    assert "2 of 2 cases finished: 2 ok" in capsys.readouterr().out

@@ -354,7 +354,8 @@ def cmd_batch(args) -> int:
     from ..batch import RESULTS_CSV, RESULTS_JSONL, STUDY_JSON, SUMMARY_PNG, StudyInterrupted, load_study, run_study
 
     study = load_study(args.study)
-    lumped_only(study.base, "batch")
+    # the study's changes may set the base's model (model.kind: lumped on a catalogue frame)
+    lumped_only(study.base.with_changes(study.fixed) if study.fixed else study.base, "batch")
     workers = getattr(args, "workers", None)
     if workers is not None and workers < 0:
         raise ConfigError("--workers", None, "", f"must be 0 (this process) or more (got {workers})")
