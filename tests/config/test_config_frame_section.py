@@ -74,7 +74,7 @@ def test_a_spec_sheet_without_a_kind_gets_the_frame_model():
     ("  kind: frame\n", "  contact: unilateral\n  ball_restitution: 0.83\n"),
     ("  kind: frame\n  params: {v0: 25.0}\n", "  params: {v0: 25.0, c: 2.0}\n"),
     ("name: frame_section\n", "name: frame_section\nsimulation: {duration: 0.01, samples: 1001, window: 0.005}\n"),
-    ("name: frame_section\n", "name: frame_section\nsweep: {points: 11}\n")])
+    ("name: frame_section\n", "name: frame_section\nsweep: {points: 11, p_min: -0.1}\n")])
 def test_a_spec_sheet_with_a_key_of_the_lumped_model_stays_lumped(old, new):
     # the frame model reads none of these (its integrator and sweep are model.frame's and its face's)
     text = edit(old, new) if "kind" in old else edit("  kind: frame\n", "", edit(old, new))
@@ -266,8 +266,9 @@ def test_samples_resolve_the_shortest_contact():
     ({"model": {"ball_restitution": 0.83}}, "model.ball_restitution"),
     ({"model": {"params": {"v0": 25.0, "c": 2.0}}}, "model.params.c"),
     ({"simulation": {"duration": 0.01, "samples": 1001}}, "simulation.duration"),
-    ({"simulation": {"from_tip_cm": 17.0}}, "simulation.from_tip_cm"),
-    ({"sweep": {"points": 11}}, "sweep.points"),
+    ({"simulation": {"from_tip_cm": 17.0, "p": 0.05}}, "simulation.p"),
+    ({"sweep": {"points": 11, "p_min": -0.1}}, "sweep.p_min"),
+    ({"sweep": {"level": 0.5}}, "sweep.level"),
     ({"design": {"variables": {"k2": [1e5, 3e5]}}}, "design.variables.k2"),
     ({"design": {"variables": {"I": [0.01, 0.02]}}}, "design.variables.I"),
     ({"design": {"objective": {"name": "min_peak"}}}, "design.objective.name"),
@@ -284,9 +285,11 @@ def test_each_key_only_the_lumped_model_reads_is_a_lumped_mark(data, mark):
     {"design": {"objective": {"name": "worst_vibration"},
                 "variables": {"lead_g": {"12_oclock": [0, 3]}, "string_tension_lb": [45, 60], "mass_tilt": [-1, 1]}}},
     {"model": "text", "design": ["not", "a", "section"]}, {"simulation": {}, "sweep": None},
+    {"simulation": {"from_tip_cm": 17.0}, "sweep": {"points": 41}},
 ])
 def test_the_frame_models_keys_and_bad_sections_are_no_lumped_mark(data):
-    # the frame's own design problem, v0 (both models read it), and sections that are not mappings
+    # the frame's own design problem, v0, the impact point in cm and the sweep's points (both models read
+    # them), and sections that are not mappings
     # (refused later by the parser, naming their key) leave a spec-sheet config on the frame
     assert lumped_mark(data) is None
 
@@ -296,3 +299,9 @@ def test_a_frame_design_problem_on_a_spec_sheet_gets_the_frame():
               "  variables: {string_tension_lb: [45, 60]}\n")
     cfg = loads(edit("  kind: frame\n", "") + design, source=SOURCE)
     assert cfg.kind == "frame" and cfg.frame_design is not None and cfg.design is None
+
+
+def test_a_spec_sheet_with_a_point_in_cm_and_a_sweep_s_points_gets_the_frame():
+    # both models read simulation.from_tip_cm and sweep.points: they leave a bare sheet on the frame
+    cfg = loads(edit("  kind: frame\n", "") + "simulation: {from_tip_cm: 17}\nsweep: {points: 41}\n", source=SOURCE)
+    assert cfg.kind == "frame"

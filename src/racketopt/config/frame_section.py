@@ -110,22 +110,24 @@ class FrameSetup:
 LUMPED_MODEL_KEYS = ("formulation", "contact", "contact_smoothing", "ball_restitution")
 
 
-#: Sections only the lumped model reads (its integrator and impact point in m; its sweep): the frame
-#: model has its own (``model.frame``, the face of its spec sheet).
-LUMPED_SECTIONS = ("simulation", "sweep")
+#: The keys of the ``simulation`` and ``sweep`` sections the frame model reads too (its impact point, its
+#: sweep's points); their other keys are the lumped model's (its integrator, p in m, its sweep's range).
+SHARED_SECTION_KEYS = {"simulation": ("from_tip_cm",), "sweep": ("points",)}
 
 
 def lumped_mark(data: dict) -> str | None:
     """The first key of a config tree that only the lumped model reads (``model.formulation``,
-    ``model.params.k1``, ``simulation.duration``, a lumped design variable or objective), or None:
-    a config that names one is written for the lumped model."""
+    ``model.params.k1``, ``simulation.duration``, ``sweep.p_min``, a lumped design variable or
+    objective), or None: a config that names one is written for the lumped model."""
     model = data.get("model") if isinstance(data.get("model"), dict) else {}
     for key in LUMPED_MODEL_KEYS:
         if key in model:
             return f"model.{key}"
-    for name in LUMPED_SECTIONS:
-        if isinstance(data.get(name), dict) and data[name]:
-            return f"{name}.{next(iter(data[name]))}"
+    for name, shared in SHARED_SECTION_KEYS.items():
+        block = data.get(name) if isinstance(data.get(name), dict) else {}
+        for key in block:
+            if key not in shared:
+                return f"{name}.{key}"
     params = model.get("params") if isinstance(model.get("params"), dict) else {}
     for key in params:
         if key != "v0":
