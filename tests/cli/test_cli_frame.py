@@ -235,15 +235,73 @@ def test_validate_of_every_catalogue_config_names_the_frame_model(capsys):
         assert f"{path.name}: ok; frame model (model.kind: frame); racket held" in capsys.readouterr().out
 
 
-def test_a_study_on_the_catalogue_runs_on_the_lumped_model_its_changes_name(tmp_path, capsys):
-    # configs/studies/pure_drive_face.yaml: the catalogue frame (kind: frame) as the base of a lumped study
-    # (changes: {model.kind: lumped}); made tiny, its two impacts run (batch does not take the frame yet)
+def test_the_shipped_study_on_the_catalogue_runs_on_the_frame(tmp_path, capsys):
+    # configs/studies/pure_drive_face.yaml: the catalogue frame (kind: frame) as the base, impacts across the
+    # face by simulation.from_tip_cm; made tiny (two impacts, a short window), each case is the frame's own impact
+    from racketopt.analysis.frame_study import frame_impact
+    from racketopt.batch import load_study
+
     data = yaml.safe_load((ROOT / "configs" / "studies" / "pure_drive_face.yaml").read_text())
-    assert data["changes"] == {"model.kind": "lumped"}
-    data["base"] = str(ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml")
-    data["changes"].update({"simulation.duration": 0.01, "simulation.samples": 1001, "simulation.window": 0.005})
-    data["design"]["grid"]["simulation.p"]["points"] = 2
+    data["base"] = str(CONFIG)
+    data["design"]["grid"]["simulation.from_tip_cm"] = [12.0, 20.0]
+    data["changes"] = {"model.frame.window_ms": 20, "model.frame.samples": 400}
     path = tmp_path / "study.yaml"
     path.write_text(yaml.safe_dump(data))
     assert main(["batch", str(path), "--out", str(tmp_path / "out"), "--workers", "0"]) == 0, capsys.readouterr().err
     assert "2 of 2 cases finished: 2 ok" in capsys.readouterr().out
+    rows = [json.loads(line) for line in (tmp_path / "out" / "results.jsonl").read_text().splitlines()]
+    study = load_study(path)
+    assert len(rows) == len(study.cases) == 2
+    for case, row in zip(study.cases, sorted(rows, key=lambda r: r["index"])):
+        cfg = study.base.with_changes(case.changes)
+        assert cfg.kind == row["model"] == "frame"
+        assert row["outputs"]["impact_from_tip_cm"] == pytest.approx(case.changes["simulation.from_tip_cm"])
+        _runs, m = frame_impact(cfg, cfg.racket.geometry.length - case.changes["simulation.from_tip_cm"] / 100)
+        assert row["outputs"]["e_apparent"] == pytest.approx(float(m.e_apparent[0]), rel=1e-9)
+
+
+def test_an_optimal_frame_solve_with_no_recipe_to_build_exits_3(tmp_path, monkeypatch, capsys):
+    """As on the lumped model (issue 22, item 7): an optimum whose bench steps hold no constraint
+    set leaves nothing to build, so the command fails (exit 3) and says why on stderr."""
+    import argparse
+
+    from racketopt.cli.commands import _failed, _out_dir
+    from racketopt.cli.frame_commands import solve_frame_command
+    from racketopt.optimize import frame_outputs, frame_solve
+
+    record = {"status": "optimal", "ipopt_status": "Solve_Succeeded", "written": ["result.json"],
+              "recipe": {"usable": False, "not_usable_because": "no 0.5 g step holds swingweight_kgcm2"}}
+    monkeypatch.setattr(frame_solve, "solve_frame", lambda cfg, space: None)
+    monkeypatch.setattr(frame_outputs, "write_frame_solve", lambda cfg, result, out: record)
+    monkeypatch.setattr(frame_outputs, "frame_solve_lines", lambda rec: ["NO RECIPE TO BUILD: ..."])
+    import racketopt as ro
+
+    cfg = ro.load_config(ROOT / "configs" / "frame_worst_vibration_pure_drive.yaml")
+    args = argparse.Namespace(report=False, out=str(tmp_path / "out"))
+    assert solve_frame_command(cfg, args, _out_dir, _failed) == 3
+    assert "no recipe to build: no 0.5 g step holds swingweight_kgcm2" in capsys.readouterr().err
+    record["recipe"]["usable"] = True
+    assert solve_frame_command(cfg, args, _out_dir, _failed) == 0
+
+
+
+def test_simulate_and_sweep_read_the_config_s_own_point_and_points(workdir, capsys):
+    """The config's simulation.from_tip_cm and sweep.points hold on the frame as in a batch study (they were
+    ignored: simulate always hit the centre of the strings, sweep always took 81 points)."""
+    data = yaml.safe_load(CONFIG.read_text())
+    data["model"]["kind"] = "frame"
+    data["model"]["frame"] = {"elements": 16, "bending_modes": 4, "samples": 300}
+    data["simulation"] = {"from_tip_cm": 12.5}
+    data["sweep"] = {"points": 21}
+    path = workdir / "own.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert main(["simulate", str(path)]) == 0
+    s = strict_json((workdir / "results" / "babolat_pure_drive_2021" / "simulate" / "summary.json").read_text())
+    assert s["from_tip_cm"] == pytest.approx(12.5)
+    assert main(["simulate", str(path), "--from-tip-cm", "20"]) == 0        # the flag wins over the file
+    s = strict_json((workdir / "results" / "babolat_pure_drive_2021" / "simulate" / "summary.json").read_text())
+    assert s["from_tip_cm"] == pytest.approx(20)
+    assert main(["sweep", str(path)]) == 0
+    curve = read_csv(workdir / "results" / "babolat_pure_drive_2021" / "sweep" / "sweep.csv")
+    assert curve["from_tip_cm"].size == 21
+    assert np.allclose(np.diff(curve["from_tip_cm"]), np.diff(curve["from_tip_cm"])[0])   # evenly over the face

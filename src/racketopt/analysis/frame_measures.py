@@ -19,7 +19,7 @@ vertex of the parabola through the extreme sample and its neighbours.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -62,6 +62,15 @@ class ImpactMeasures:
     def of(self, measure: str) -> np.ndarray:
         """The array of one measure by name (``vibration``, ``shock``, ``power``)."""
         return {"vibration": self.vibration, "shock": self.shock, "power": self.e_apparent}[measure]
+
+    def take(self, index) -> ImpactMeasures:
+        """The measures of some of the impacts (``index``: a slice, or indices into the points)."""
+        return ImpactMeasures(*(getattr(self, f.name)[index] for f in fields(self)))
+
+    @staticmethod
+    def joined(parts) -> ImpactMeasures:
+        """The measures of several sets of impacts, one after the other."""
+        return ImpactMeasures(*(np.concatenate([getattr(m, f.name) for m in parts]) for f in fields(ImpactMeasures)))
 
 
 def release_times(t: np.ndarray, release_function: np.ndarray) -> np.ndarray:

@@ -70,9 +70,9 @@ def _impact_point(cfg, args) -> float:
     if cfg.kind == "frame":
         if getattr(args, "p", None) is not None:
             raise BadInput(f"{cfg.source}: --p: the frame model places the impact by --from-tip-cm")
-        from ..config.racket import face_centre_from_tip
+        from ..analysis.frame_study import impact_from_butt
         length = cfg.racket.geometry.length
-        cm = face_centre_from_tip(cfg.racket.head_size_in2) * 100 if tip_cm is None else tip_cm
+        cm = (length - impact_from_butt(cfg)) * 100 if tip_cm is None else tip_cm  # else the config's point
         if not (np.isfinite(cm) and 0 <= cm <= length * 100):
             raise BadInput(f"{cfg.source}: --from-tip-cm: {cm!r} is not on the frame (0 to {length * 100:.1f} cm)")
         return length - cm / 100
@@ -94,26 +94,12 @@ def _impact_point(cfg, args) -> float:
         raise BadInput(f"{cfg.source}: {exc}") from None
 
 
-#: The commands that take a frame config (``model.kind: frame``); the others refuse one (docs/frame.md, section 7).
-FRAME_COMMANDS = ("validate", "simulate", "sweep", "modes", "spec", "solve", "pareto", "match", "fit", "report",
-                  "explore")
-
-
-def lumped_only(cfg, command: str):
-    """``cfg``, or one line and exit 2 where a command does not take the frame model yet."""
-    if getattr(cfg, "kind", "lumped") == "frame" and command not in FRAME_COMMANDS:
-        raise BadInput(f"{cfg.source}: model.kind: frame: `{command}` does not take the frame model yet (it takes "
-                       f"{', '.join(FRAME_COMMANDS)}; docs/frame.md); use model.kind: lumped")
-    return cfg
-
-
-def _load(path, args=None, command: str | None = None):
-    """The config of ``path``, with the command line's ``--model`` and ``--v0`` applied (checked as config values);
-    a frame config is refused by the commands that do not take it (``command``, default the parsed command's)."""
+def _load(path, args=None):
+    """The config of ``path``, with the command line's ``--model`` and ``--v0`` applied (checked as config values).
+    Every command takes either model (docs/frame.md, section 7)."""
     from ..config import load
 
-    command = command or getattr(args, "command", None) or "this command"
-    return lumped_only(_frame_checks(_apply_flags(load(path), args)), command)
+    return _frame_checks(_apply_flags(load(path), args))
 
 
 def _frame_checks(cfg):
@@ -252,7 +238,7 @@ def cmd_compare(args) -> int:
     from ..config.hits import hits_from_flags, load_hits
     from ..report.compare import FILES as COMPARE_FILES, compare_lines, write_compare
 
-    cfgs = [_load(path, command="compare") for path in args.rackets]
+    cfgs = [_load(path, args) for path in args.rackets]  # --model on every racket
     flags = {"mean_cm": args.mean_cm, "sd_cm": args.sd_cm, "uniform_cm": args.uniform_cm,
              "relative_to": args.relative_to, "across_sd_cm": args.across_sd_cm, "speed": args.speed,
              "speed_sd": args.speed_sd}
@@ -354,8 +340,6 @@ def cmd_batch(args) -> int:
     from ..batch import RESULTS_CSV, RESULTS_JSONL, STUDY_JSON, SUMMARY_PNG, StudyInterrupted, load_study, run_study
 
     study = load_study(args.study)
-    # the study's changes may set the base's model (model.kind: lumped on a catalogue frame)
-    lumped_only(study.base.with_changes(study.fixed) if study.fixed else study.base, "batch")
     workers = getattr(args, "workers", None)
     if workers is not None and workers < 0:
         raise ConfigError("--workers", None, "", f"must be 0 (this process) or more (got {workers})")
@@ -436,7 +420,7 @@ def cmd_explore(args) -> int:
     except (OSError, UnicodeError, ValueError) as exc:
         raise BadInput(f"--address {args.address}: not an address of this machine ({exc})") from None
     if args.config:
-        _load(args.config, command="explore")  # bad input: one line, before any server starts
+        _load(args.config)  # bad input: one line, before any server starts
     try:
         serve(args.config, port=args.port, address=args.address, open_browser=not args.no_browser)
     except OSError as exc:
@@ -488,7 +472,9 @@ def _setup_spec(p):
 
 def _setup_compare(p):
     p.add_argument("rackets", nargs="+", metavar="RACKET",
-                   help="configs with a racket section (catalogue frames, spec sheets, fitted.yaml with a racket section)")
+                   help="configs with a racket section (catalogue frames, spec sheets, fitted.yaml with a racket "
+                        "section), all on one model")
+    _model_args(p, v0=False)
     p.add_argument("--hits", help="hit distribution file (YAML, see docs/compare.md); or the flags below")
     p.add_argument("--mean-cm", type=float, help="mean impact point [cm from the tip, or from the face centre with "
                    "--relative-to face_centre] (default: each frame's face centre)")
