@@ -103,8 +103,12 @@ def test_rackets_on_different_models_are_refused(tmp_path, capsys):
     """A lumped and a frame config side by side: their criteria are different quantities, so one line naming the
     odd file and how to put them on one model."""
     on_frame = ROOT / "configs" / "frame_worst_vibration_pure_drive.yaml"
-    err = refused(["compare", FRAME, on_frame, "--speed", "25"], capsys, tmp_path / "out")
-    assert f"{on_frame}: model.kind: frame, but {FRAME} is lumped" in err and "--model frame" in err
+    data = yaml.safe_load(FRAME.read_text())
+    data["model"]["kind"] = "lumped"  # the catalogue frame on the lumped model (the file says kind: frame)
+    lumped = tmp_path / "lumped.yaml"
+    lumped.write_text(yaml.safe_dump(data))
+    err = refused(["compare", lumped, on_frame, "--speed", "25"], capsys, tmp_path / "out")
+    assert f"{on_frame}: model.kind: frame, but {lumped} is lumped" in err and "--model frame" in err
 
 
 def test_model_frame_needs_every_racket_to_have_a_spec_sheet(tmp_path, capsys):
