@@ -83,6 +83,7 @@ def test_one_frame_run_per_racket_and_no_lumped_run(frame_config, monkeypatch):
 
 
 def test_rackets_on_different_models_are_refused(frame_config):
-    lumped = load(Path(__file__).resolve().parents[2] / "configs" / "rackets" / "babolat_pure_drive_2021.yaml")
+    lumped = load(Path(__file__).resolve().parents[2] / "configs" / "rackets" / "babolat_pure_drive_2021.yaml"
+                  ).with_changes({"model.kind": "lumped"})  # the catalogue says kind: frame
     with pytest.raises(BadInput, match=r"model\.kind: lumped, but .* is frame: compare ranks rackets on one model"):
         check_rackets([frame_config(), lumped])
