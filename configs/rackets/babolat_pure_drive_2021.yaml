@@ -1,10 +1,13 @@
 # Babolat Pure Drive (2021), given by its published strung spec sheet instead of lumped
-# parameters: racketopt computes m1, m2, m3, I, k1, k2 and k3 from it in closed form
-# (docs/racket.md); c, l1 and l2 keep the paper's values. A stiff frame of medium weight.
+# parameters: the frame model fits a flexible frame to it (docs/frame.md); with --model lumped
+# racketopt computes m1, m2, m3, I, k1, k2 and k3 from it in closed form (docs/racket.md), c, l1
+# and l2 keeping the paper's values. A stiff frame of medium weight.
 name: babolat_pure_drive_2021
 description: Babolat Pure Drive 2021 (100 in^2, 16x19), strung spec sheet.
 
 model:
+  kind: frame                 # a flexible frame, a lossy ball, the hand (docs/frame.md); --model lumped for the paper's
+  # the lumped model's keys, used with --model lumped (the frame model has its own ball and bed):
   formulation: paper          # the paper's equation (3); tip at the k2 end (docs/racket.md)
   contact: unilateral         # the ball can only push: rebound speed and e_A
   ball_restitution: 0.83      # ball on a head-clamped string bed, about 0.83 at 30 and 60 lb (Kawazoe)

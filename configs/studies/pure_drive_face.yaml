@@ -1,15 +1,15 @@
-# A real frame in a batch study: one impact (unilateral contact, ball losses e = 0.83) every
-# 3 cm along the Babolat Pure Drive's strung face, from 2 cm to 32 cm from the tip. On this
-# frame p = (cm from the tip - 20 cm) / 100. Shows e_A, contact time, the first
-# peak-to-peak of alpha and the peak hand force across the face. (A study has one base
-# config, and its factors are model, simulation, sweep or design keys: the catalogue cannot
-# be one study; run it frame by frame, or use benchmarks/racket_validation.py.)
+# A real frame in a batch study on the frame model (docs/frame.md): one impact at 25 m/s every
+# 3 cm along the Babolat Pure Drive's strung face, from 2 cm to 32 cm from the tip, on the
+# hand-held flexible frame. Shows e_A, contact time, the handle's vibration, the shock at the
+# hand and the peak force across the face. (A study has one base config, and its factors are
+# bench keys of that racket: the catalogue cannot be one study; run it frame by frame, or use
+# benchmarks/racket_validation.py and benchmarks/frame_validation.py.)
 name: pure_drive_face
-description: Single impacts across the face of a Babolat Pure Drive (2021) given by its spec sheet.
+description: Single impacts across the face of a Babolat Pure Drive (2021) on the frame model.
 
-base: ../rackets/babolat_pure_drive_2021.yaml
+base: ../rackets/babolat_pure_drive_2021.yaml   # model.kind: frame
 run: simulate
 
 design:
   grid:
-    simulation.p: {from: -0.18, to: 0.12, points: 11}   # m: 2 ... 32 cm from the tip
+    simulation.from_tip_cm: {from: 2, to: 32, points: 11}   # cm from the tip

@@ -70,7 +70,7 @@ def test_choose_point_clips_to_the_rod(session):
 
 def test_a_racket_config_is_shown_in_cm_from_the_tip(tmp_path):
     path = tmp_path / "pd.yaml"
-    path.write_text("model: {contact: unilateral, ball_restitution: 0.83}\n"
+    path.write_text("model: {kind: lumped, contact: unilateral, ball_restitution: 0.83}\n"
                     "racket: {head_size_in2: 100, pattern: 16x19, string_tension_lb: 55,\n"
                     "         spec: {mass_g: 318, balance_cm: 33.0, swingweight_kgcm2: 320, ra: 71}}\n")
     s = ExplorerSession.from_path(path)
@@ -88,7 +88,9 @@ def test_lead_and_tension_change_the_lumped_racket_and_a_save_keeps_them(tmp_pat
     from racketopt.config.racket import mass_properties
 
     monkeypatch.chdir(tmp_path)  # the working folder: a save stays in it
-    s = ExplorerSession.from_path(ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml")
+    # the catalogue frame on the lumped model (the file says kind: frame)
+    s = ExplorerSession(ro.load_config(ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml")
+                        .with_changes({"model.kind": "lumped"}), tmp_path)
     knobs = s.customisation_knobs()
     assert knobs["lead_g.12_oclock"] == 0.0 and knobs["string_tension_lb"] == pytest.approx(55.0)
     assert s.set_custom("lead_g.butt_cap", 4.0) == (True, "")

@@ -174,8 +174,9 @@ def test_lumped_from_tip_cm_is_the_equivalent_p(tmp_path, capsys):
     # the paper's l1 = 0.2 m), and from_butt = G - p, so p = G - (L - from_tip) = from_tip - l1 = -3 cm
     length, l1 = LENGTH_CM / 100, 0.2
     p = (length - l1) - (length - 0.17)
-    assert main(["simulate", str(CONFIG), "--from-tip-cm", "17", "--out", str(tmp_path / "tip")]) == 0
-    assert main(["simulate", str(CONFIG), "--p", repr(p), "--out", str(tmp_path / "p")]) == 0
+    lumped = ["--model", "lumped"]  # the catalogue says kind: frame
+    assert main(["simulate", str(CONFIG), *lumped, "--from-tip-cm", "17", "--out", str(tmp_path / "tip")]) == 0
+    assert main(["simulate", str(CONFIG), *lumped, "--p", repr(p), "--out", str(tmp_path / "p")]) == 0
     capsys.readouterr()
     by_tip, by_p = (strict_json((tmp_path / d / "summary.json").read_text()) for d in ("tip", "p"))
     assert by_tip["p"] == pytest.approx(-0.03, abs=1e-12) and by_tip["p_from_tip_cm"] == pytest.approx(17)
@@ -192,6 +193,71 @@ def close(a, b) -> bool:
     if numbers(a):
         return b == pytest.approx(a, rel=1e-6, abs=1e-12)
     return a == b
+
+
+# ------------------------------------------------------------ validate: which model a config runs on, and why
+
+#: The catalogue Pure Drive's spec sheet with no model section: ``{model}`` to fill in.
+SHEET_ONLY = "name: sheet_only\n{model}racket: " + json.dumps(SHEET) + "\n"
+
+
+@pytest.mark.parametrize("model, words", [
+    ("", "frame model (a spec sheet without model.kind)"),
+    ("model: {kind: frame}\n", "frame model (model.kind: frame)"),
+    ("model: {kind: lumped}\n", "lumped model (model.kind: lumped)"),
+    ("model: {formulation: paper}\n",
+     "lumped model (model.formulation is the lumped model's; model.kind: frame for the frame)"),
+    ("model: {params: {v0: 25.0, c: 2.0}}\n",
+     "lumped model (model.params.c is the lumped model's; model.kind: frame for the frame)"),
+])
+def test_validate_says_which_model_a_config_runs_on_and_why(tmp_path, capsys, model, words):
+    path = tmp_path / "racket.yaml"
+    path.write_text(SHEET_ONLY.replace("{model}", model))
+    assert main(["validate", str(path)]) == 0
+    assert f"racket.yaml: ok; {words}; " in capsys.readouterr().out
+
+
+def test_validate_says_a_config_without_a_sheet_is_lumped_for_want_of_one(tmp_path, capsys):
+    sheet = {k: v for k, v in SHEET.items() if k != "spec"}
+    path = tmp_path / "plain.yaml"
+    path.write_text("name: plain\nmodel: {formulation: paper}\nracket: " + json.dumps(sheet) + "\n")
+    assert main(["validate", str(path)]) == 0
+    assert "plain.yaml: ok; lumped model (no spec sheet: the frame model needs racket.spec); " \
+        in capsys.readouterr().out
+
+
+def test_validate_of_every_catalogue_config_names_the_frame_model(capsys):
+    # issue 21: the catalogue runs on the frame model (its lumped keys are kept for --model lumped)
+    paths = sorted((ROOT / "configs" / "rackets").glob("*.yaml"))
+    assert len(paths) == 8
+    for path in paths:
+        assert main(["validate", str(path)]) == 0
+        assert f"{path.name}: ok; frame model (model.kind: frame); racket held" in capsys.readouterr().out
+
+
+def test_the_shipped_study_on_the_catalogue_runs_on_the_frame(tmp_path, capsys):
+    # configs/studies/pure_drive_face.yaml: the catalogue frame (kind: frame) as the base, impacts across the
+    # face by simulation.from_tip_cm; made tiny (two impacts, a short window), each case is the frame's own impact
+    from racketopt.analysis.frame_study import frame_impact
+    from racketopt.batch import load_study
+
+    data = yaml.safe_load((ROOT / "configs" / "studies" / "pure_drive_face.yaml").read_text())
+    data["base"] = str(CONFIG)
+    data["design"]["grid"]["simulation.from_tip_cm"] = [12.0, 20.0]
+    data["changes"] = {"model.frame.window_ms": 20, "model.frame.samples": 400}
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert main(["batch", str(path), "--out", str(tmp_path / "out"), "--workers", "0"]) == 0, capsys.readouterr().err
+    assert "2 of 2 cases finished: 2 ok" in capsys.readouterr().out
+    rows = [json.loads(line) for line in (tmp_path / "out" / "results.jsonl").read_text().splitlines()]
+    study = load_study(path)
+    assert len(rows) == len(study.cases) == 2
+    for case, row in zip(study.cases, sorted(rows, key=lambda r: r["index"])):
+        cfg = study.base.with_changes(case.changes)
+        assert cfg.kind == row["model"] == "frame"
+        assert row["outputs"]["impact_from_tip_cm"] == pytest.approx(case.changes["simulation.from_tip_cm"])
+        _runs, m = frame_impact(cfg, cfg.racket.geometry.length - case.changes["simulation.from_tip_cm"] / 100)
+        assert row["outputs"]["e_apparent"] == pytest.approx(float(m.e_apparent[0]), rel=1e-9)
 
 
 def test_an_optimal_frame_solve_with_no_recipe_to_build_exits_3(tmp_path, monkeypatch, capsys):

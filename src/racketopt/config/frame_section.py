@@ -44,6 +44,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from .design import OBJECTIVES as LUMPED_OBJECTIVES
+from .params import PARAM_NAMES
 from .yamltree import Tree, choice, number, section
 
 KINDS = ("lumped", "frame")
@@ -104,10 +106,70 @@ class FrameSetup:
     hand_damping: float = HAND_DAMPING
 
 
+#: Keys of the ``model`` section that only the lumped model reads.
+LUMPED_MODEL_KEYS = ("formulation", "contact", "contact_smoothing", "ball_restitution")
+
+
+#: The keys of the ``simulation`` and ``sweep`` sections the frame model reads too (its impact point, its
+#: sweep's points); their other keys are the lumped model's (its integrator, p in m, its sweep's range).
+SHARED_SECTION_KEYS = {"simulation": ("from_tip_cm",), "sweep": ("points",)}
+
+
+def lumped_mark(data: dict) -> str | None:
+    """The first key of a config tree that only the lumped model reads (``model.formulation``,
+    ``model.params.k1``, ``simulation.duration``, ``sweep.p_min``, a lumped design variable or
+    objective), or None: a config that names one is written for the lumped model."""
+    model = data.get("model") if isinstance(data.get("model"), dict) else {}
+    for key in LUMPED_MODEL_KEYS:
+        if key in model:
+            return f"model.{key}"
+    for name, shared in SHARED_SECTION_KEYS.items():
+        block = data.get(name) if isinstance(data.get(name), dict) else {}
+        for key in block:
+            if key not in shared:
+                return f"{name}.{key}"
+    params = model.get("params") if isinstance(model.get("params"), dict) else {}
+    for key in params:
+        if key != "v0":
+            return f"model.params.{key}"
+    design = data.get("design") if isinstance(data.get("design"), dict) else {}
+    variables = design.get("variables") if isinstance(design.get("variables"), dict) else {}
+    for key in variables:
+        if key in PARAM_NAMES:
+            return f"design.variables.{key}"
+    objective = design.get("objective") if isinstance(design.get("objective"), dict) else {}
+    if objective.get("name") in LUMPED_OBJECTIVES:
+        return "design.objective.name"
+    return None
+
+
+def kind_reason(data: dict, kind: str, has_sheet: bool) -> str:
+    """Why a config runs on the model ``kind``, in words for ``validate`` (the rule of :func:`parse_kind`).
+
+    Parameters
+    ----------
+    data : dict
+        The config's tree as plain data (``Config.raw``).
+    kind : str
+        The model it runs on (``Config.kind``).
+    has_sheet : bool
+        Whether its racket is given by a spec sheet (``racket.spec``).
+    """
+    model = data.get("model") if isinstance(data.get("model"), dict) else {}
+    if "kind" in model:
+        return f"model.kind: {kind}"
+    if kind == "frame":
+        return "a spec sheet without model.kind"
+    if not has_sheet:
+        return "no spec sheet: the frame model needs racket.spec"
+    return f"{lumped_mark(data)} is the lumped model's; model.kind: frame for the frame"
+
+
 def parse_kind(tree: Tree, model: dict, has_sheet: bool) -> str:
-    """``model.kind``: as given, else ``lumped`` (a spec-sheet config too, until every command takes the frame)."""
+    """``model.kind``: as given; else ``frame`` for a racket given by its spec sheet, unless the config
+    names a key only the lumped model reads (:func:`lumped_mark`), and ``lumped`` otherwise."""
     if "kind" not in model:
-        return "lumped"
+        return "frame" if has_sheet and lumped_mark(tree.data) is None else "lumped"
     kind = choice(tree, "model.kind", model["kind"], KINDS)
     if kind == "frame" and not has_sheet:
         raise tree.error("model.kind", "the frame model needs a racket given by its spec sheet (racket.spec: mass_g, "
