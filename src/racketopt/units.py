@@ -172,7 +172,7 @@ def frequency_label(which: str, mode: int = 1) -> str:
 #: Digits after the point of a number shown on the bench, by its unit (the explorer's numbers).
 BENCH_DECIMALS: dict[str, int] = {"cm": 1, "cm from the tip": 1, "cm from the butt": 2, "g": 1, "kg cm²": 1,
                                   "lb": 1, "kg": 1, "Hz": 1, "ms": 2, "rad/s²": 0, "N": 1, "m/s": 2, "-": 3,
-                                  "m": 4}
+                                  "m": 4, "rating": 1}
 
 
 def bench_value(x, unit: str) -> str:

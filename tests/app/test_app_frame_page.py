@@ -70,3 +70,16 @@ def test_a_knob_draws_the_first_pass_then_its_refined_sweet_spots(page):
     v = page.session.current_views
     assert v.exact and "refining" not in page.sweet_text.text
     assert page.tab_sources[CURVES_TAB].data["vibration_spot"][0] == v.spots["vibration"][0]
+
+
+def test_the_entries_and_the_table_read_as_the_bench_does():
+    """Issue 22, items 12 and 14 on the frame page: a typed entry at the bench's resolution (17.3 cm, not
+    17.3392), RA to a tenth, and the tension in kg beside lb (1 lb = 0.45359237 kg)."""
+    from racketopt.app.frame_page import _entry_text
+    from racketopt.app.page import _numbers_html
+
+    assert _entry_text("point_cm", 17.3392) == "17.3" and _entry_text("tension_lb", 40) == "40.0"
+    assert _entry_text("v0", 25) == "25.00"
+    html = _numbers_html([("RA (simulated test)", 71.0, 70.43, "rating"),
+                          ("string tension, in kg", 55 * 0.45359237, 40 * 0.45359237, "kg")])
+    assert ">71.0<" in html and ">70.4<" in html and ">24.9<" in html and ">18.1<" in html

@@ -107,3 +107,13 @@ def test_a_progressive_change_draws_the_first_pass_then_refines_to_the_full_swee
     assert numbers["RA (simulated test)"][0] == pytest.approx(fresh.ra(), rel=1e-12)
     assert numbers["first frequency, hand-held"][0] == pytest.approx(fresh.held_modes()[0][0], rel=1e-12)
     assert numbers["node of mode 1 (free)"][0] == pytest.approx(fresh.node_from_tip() * 100, rel=1e-12)
+
+
+def test_the_tension_is_shown_in_kg_beside_lb(session):
+    """Issue 22, item 12: wherever tension is shown, kg beside lb (the international pound, 0.45359237 kg)."""
+    session.set_knob("tension_lb", 40.0)
+    rows = {label: (base, cur, unit) for label, base, cur, unit in session.number_rows()}
+    lb, kg = rows["string tension"], rows["string tension, in kg"]
+    assert lb[2] == "lb" and kg[2] == "kg" and lb[1] == 40.0
+    assert kg[0] == pytest.approx(lb[0] * 0.45359237, rel=1e-12) and kg[1] == pytest.approx(18.1436948, rel=1e-9)
+    assert rows["RA (simulated test)"][2] == "rating"

@@ -113,7 +113,7 @@ class FramePage:
         lo, hi = min(lo, value), max(hi, value)
         slider = Slider(start=lo, end=hi, value=value, step=step, title=label, format="0[.]0", width=330,
                         name=f"slider_{name}", css_classes=[f"knob-{name}"])
-        entry = TextInput(value=f"{value:.6g}", width=110, name=f"entry_{name}", css_classes=[f"entry-{name}"])
+        entry = TextInput(value=_entry_text(name, value), width=110, name=f"entry_{name}", css_classes=[f"entry-{name}"])
         note = Div(text="", name=f"note_{name}", styles=NOTE, width=330, height=18, css_classes=[f"note-{name}"])
         slider.on_change("value_throttled", lambda _a, _o, new, n=name: self._set(n, new))
         entry.on_change("value", lambda _a, _o, new, n=name: self._set(n, new))
@@ -311,8 +311,18 @@ class FramePage:
                     slider.start, slider.end = min(slider.start, value), max(slider.end, value)
                 if slider.value != value:
                     slider.value = value
-            text = value if isinstance(value, str) else (f"{value:.6g}" if slider is not None else f"{value:g}")
+            text = value if isinstance(value, str) else (_entry_text(name, value) if slider is not None else f"{value:g}")
             if entry.value != text:
                 entry.value = text
         self._updates += 1
         self.sweet_text.text = self._spot_text(v)  # last: its change means the whole update has arrived
+
+
+#: The bench unit of each slider's typed entry (its decimals: :data:`racketopt.units.BENCH_DECIMALS`).
+ENTRY_UNITS = {"point_cm": "cm", "v0": "m/s", "tension_lb": "lb"}
+
+
+def _entry_text(name: str, value: float) -> str:
+    """A slider's typed entry as the bench reads it (``17.3``, not ``17.3392``)."""
+    return bench_value(value, ENTRY_UNITS[name]).replace(",", "") if name in ENTRY_UNITS else f"{value:.6g}"
+

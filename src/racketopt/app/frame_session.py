@@ -31,6 +31,7 @@ from ..config import Config, from_dict, load
 from ..config.frame_section import HANDS
 from ..errors import ConfigError, ParameterError
 from ..model.frame.model import crossings
+from ..units import KG_PER_LB
 from .session import COMPUTE_ERRORS, _cannot, _drop, _set, knob_number
 
 #: The knobs of a frame config: name -> (its config key, label). The spec sheet's are shown where the
@@ -324,11 +325,12 @@ class FrameExplorerSession:
         out["mass"] = (spec["mass_g"], "g")
         out["balance"] = (spec["balance_cm"], "cm from the butt")
         out["swingweight"] = (spec["swingweight_kgcm2"], "kg cm²")
-        out["RA (simulated test)"] = (spec["ra"], "-")
+        out["RA (simulated test)"] = (spec["ra"], "rating")
         out["first frequency, free"] = (spec["frequencies_hz"][0], "Hz")
         if spec["frequencies_hand_held_hz"]:
             out["first frequency, hand-held"] = (spec["frequencies_hand_held_hz"][0], "Hz")
         out["string tension"] = (cfg.racket.spec.tension_lb, "lb")
+        out["string tension, in kg"] = (cfg.racket.spec.tension_lb * KG_PER_LB, "kg")
         out["ball speed"] = (cfg.params.v0, "m/s")
         return out
 
