@@ -14,13 +14,38 @@ The package is layered, one layer per folder (see ``docs/architecture.md``): ``c
 gathers the names most scripts need.
 """
 
+from importlib import import_module
+
 from .version import __version__
-from .analysis import contact_summary, curve_for_config, first_peak_to_peak, impact_summary, modes, peak_to_peak_at, \
-    spectrum, sweet_spot_curve
-from .config import PAPER, Config, ConfigError, ModelSpec, ParameterError, Params, SimSettings, from_dict
-from .config import load as load_config
-from .optimize import SolveResult, solve, verify
-from .simulation import alpha_samples, simulate, simulate_many
+
+#: Where each public name lives: imported on first use (PEP 562), so that ``import racketopt``
+#: (and the command's start, which a Ctrl-C may interrupt) does not load CasADi and every layer.
+_WHERE = {
+    "contact_summary": "analysis", "curve_for_config": "analysis", "first_peak_to_peak": "analysis",
+    "impact_summary": "analysis", "modes": "analysis", "peak_to_peak_at": "analysis", "spectrum": "analysis",
+    "sweet_spot_curve": "analysis",
+    "PAPER": "config", "Config": "config", "ConfigError": "config", "ModelSpec": "config",
+    "ParameterError": "config", "Params": "config", "SimSettings": "config", "from_dict": "config",
+    "load_config": "config",
+    "SolveResult": "optimize", "solve": "optimize", "verify": "optimize",
+    "alpha_samples": "simulation", "simulate": "simulation", "simulate_many": "simulation",
+}
+_RENAMED = {"load_config": "load"}
+
+
+def __getattr__(name: str):
+    """A public name of :data:`__all__`, from its layer (imported now if it is not yet)."""
+    layer = _WHERE.get(name)
+    if layer is None:
+        raise AttributeError(f"module 'racketopt' has no attribute {name!r}")
+    value = getattr(import_module(f".{layer}", __name__), _RENAMED.get(name, name))
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_WHERE))
+
 
 __all__ = [
     "Config", "ConfigError", "ModelSpec", "PAPER", "ParameterError", "Params", "SimSettings", "SolveResult",

@@ -1,7 +1,5 @@
 """``python -m racketopt``."""
 
-import sys
+from .launch import run
 
-from .cli import main
-
-sys.exit(main())
+run()

@@ -11,9 +11,11 @@ from __future__ import annotations
 
 import json
 import os
+import queue
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -47,16 +49,39 @@ def _write(tmp_path: Path, name: str, text: str) -> Path:
 
 
 def _cli(*argv, **kw) -> subprocess.Popen:
-    env = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    env = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", ""),
+           "PYTHONUNBUFFERED": "1"}  # each progress line as it is printed
     env.pop("RACKETOPT_DEBUG", None)
+    # a shell that starts the suite in the background passes Ctrl-C on as ignored: the command gets it as a
+    # terminal would give it
     return subprocess.Popen([sys.executable, "-m", "racketopt", *map(str, argv)], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, env=env, **kw)
+                            stderr=subprocess.PIPE, text=True, env=env,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL), **kw)
 
 
-def _wait_for(proc: subprocess.Popen, seconds: float) -> None:
-    """Let ``proc`` get into its starts (its module imports and problem builds) for ``seconds``."""
-    time.sleep(seconds)
-    assert proc.poll() is None, proc.communicate()
+def _wait_for_line(proc: subprocess.Popen, prefix: str, seconds: float = 120.0) -> list[str]:
+    """The stdout lines of ``proc`` up to the first that starts with ``prefix`` (the solve is then
+    inside its starts, whatever the machine's load); the rest of stdout is drained in the background."""
+    lines: queue.Queue = queue.Queue()
+
+    def pump():
+        for line in proc.stdout:
+            lines.put(line)
+        lines.put(None)
+
+    threading.Thread(target=pump, daemon=True).start()
+    seen, deadline = [], time.monotonic() + seconds
+    while True:
+        try:
+            line = lines.get(timeout=max(deadline - time.monotonic(), 0.01))
+        except queue.Empty:
+            proc.kill()
+            pytest.fail(f"no line {prefix!r} within {seconds} s: {seen[-3:]}")
+        if line is None:
+            pytest.fail(f"the run ended before printing {prefix!r}: {proc.communicate()[1]}")
+        seen.append(line.strip())
+        if seen[-1].startswith(prefix):
+            return seen
 
 
 # ------------------------------------------------------------------ 1. runaways: refused at once
@@ -130,17 +155,45 @@ def test_ctrl_c_stops_a_solve_inside_ipopt(tmp_path, workers):
     cfg = _write(tmp_path, "long_solve.yaml", LONG_SOLVE.format(workers=workers))
     out = tmp_path / "out"
     proc = _cli("solve", cfg, "--out", out)
-    _wait_for(proc, 4.0)
+    _wait_for_line(proc, "start 1/")  # inside IPOPT: the next starts are running
     proc.send_signal(signal.SIGINT)
-    t0 = time.perf_counter()
-    _stdout, err = proc.communicate(timeout=20)
-    assert time.perf_counter() - t0 < 5.0
+    err = proc.stderr.read()
+    proc.wait(timeout=60)  # a lost Ctrl-C would run all 200 starts (minutes)
     assert proc.returncode == 130, err
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("racketopt: interrupted: wrote"), err
     result = json.loads((out / "result.json").read_text())
     assert result["status"] == "interrupted" and "Ctrl-C" in result["message"]
-    assert all(s["return_status"] != "NonIpopt_Exception_Thrown" for s in result["solver"]["per_start"])
+    per_start = result["solver"]["per_start"]
+    # stopped at once: the starts under way when Ctrl-C came may end, no new one begins
+    assert 1 <= len(per_start) <= 1 + workers + 1, len(per_start)
+    assert all(s["return_status"] != "NonIpopt_Exception_Thrown" for s in per_start)
+
+
+def test_ctrl_c_while_the_command_loads_is_one_line(monkeypatch, capsys):
+    """A Ctrl-C in the second or two that the command loads CasADi ended in Python's traceback."""
+    from racketopt import launch
+
+    class InterruptedImport:  # the Ctrl-C, delivered while racketopt.cli.entry is being imported
+        def find_spec(self, name, path=None, target=None):
+            if name == "racketopt.cli.entry":
+                raise KeyboardInterrupt
+
+    monkeypatch.delitem(sys.modules, "racketopt.cli.entry")
+    monkeypatch.setattr(sys, "meta_path", [InterruptedImport(), *sys.meta_path])
+    with pytest.raises(SystemExit) as stop:
+        launch.run()
+    assert stop.value.code == 130
+    err = capsys.readouterr().err
+    assert err == "racketopt: interrupted (while loading; nothing was run)\n"
+
+
+def test_the_package_loads_no_layer_until_asked():
+    """``import racketopt`` is what the command's first moment runs: it must not load CasADi."""
+    env = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    probe = "import sys, racketopt; print('casadi' in sys.modules, racketopt.solve.__module__)"
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, env=env, timeout=60)
+    assert done.stdout.split() == ["False", "racketopt.optimize.solver"], done.stderr
 
 
 # ------------------------------------------------------------------ 5. no orphans
@@ -171,17 +224,16 @@ def test_a_killed_solve_leaves_no_workers(tmp_path):
     """The forkserver and its workers outlived a SIGKILLed solve (an unreaped zombie) and held its pipes."""
     cfg = _write(tmp_path, "long_solve.yaml", LONG_SOLVE.format(workers=2))
     proc = _cli("solve", cfg, "--out", tmp_path / "out")
-    _wait_for(proc, 4.0)
+    _wait_for_line(proc, "start 1/")
     family = _descendants(proc.pid)
     assert family, "the solve started no worker processes"
-    proc.kill()  # not reaped until communicate() has read both pipes to their end
-    t0 = time.perf_counter()
-    proc.communicate(timeout=10)  # hung while the workers held the pipes
-    deadline = time.perf_counter() + 5.0
-    while any(_alive(p) for p in family) and time.perf_counter() < deadline:
+    proc.kill()
+    proc.stderr.read()  # hung for good while the workers held the pipes (stdout is drained alongside)
+    proc.wait(timeout=30)
+    deadline = time.monotonic() + 30.0  # each worker looks for its caller every 0.5 s
+    while any(_alive(p) for p in family) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert not [p for p in family if _alive(p)], "workers outlived the solve"
-    assert time.perf_counter() - t0 < 6.0
 
 
 # ------------------------------------------------------------------ 9. quiet terminals

@@ -19,7 +19,8 @@ import numpy as np
 
 from ..errors import IntegrationError, Interrupted
 from ..simulation import evaluate
-from ..simulation.numeric import interruptible, quiet_native_output
+from ..simulation.interrupts import interruptible
+from ..simulation.numeric import quiet_native_output
 from .checks import integration_message
 from .loading import load_measurements
 from .measurements import MeasurementSet

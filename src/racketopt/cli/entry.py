@@ -14,6 +14,7 @@ import warnings
 from ..version import __version__
 from ..errors import (BAD_INPUT_ERRORS, EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, EXIT_SOLVER, EXIT_UNEXPECTED,
                       IntegrationError, error_line)
+from ..simulation.interrupts import interruptible
 from .commands import COMMANDS
 
 
@@ -46,7 +47,8 @@ def main(argv=None) -> int:
             if not os.environ.get("RACKETOPT_DEBUG"):  # numpy's and matplotlib's notes are not the run's result
                 warnings.simplefilter("ignore", RuntimeWarning)
                 warnings.filterwarnings("ignore", category=UserWarning, module="matplotlib")
-            return args.func(args)
+            with interruptible():  # a Ctrl-C lost in compiled code stops the run at its next compiled call
+                return args.func(args)
     except BAD_INPUT_ERRORS as exc:
         print(f"racketopt: error: {error_line(str(exc))}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -68,5 +70,24 @@ def main(argv=None) -> int:
         return EXIT_UNEXPECTED
 
 
+def run() -> None:
+    """The console script: :func:`main`'s exit code as the process's.
+
+    After Ctrl-C, once the run has said what it kept, the interpreter's exit hooks still shut down
+    a worker pool the interrupt cut short; ``concurrent.futures`` can then report its wake-up pipe
+    closed under it ("Exception ignored in: <module 'threading'>", a traceback). That report is
+    about the teardown, not the run: it is dropped, and the hooks still run (the pool's processes
+    and semaphores are cleaned up).
+    """
+    try:
+        code = main()
+    except KeyboardInterrupt:  # before the command began (its arguments were being read)
+        print("racketopt: interrupted", file=sys.stderr)
+        code = EXIT_INTERRUPTED
+    if code == EXIT_INTERRUPTED:
+        sys.unraisablehook = lambda _unraisable: None
+    sys.exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

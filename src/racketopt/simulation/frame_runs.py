@@ -22,7 +22,8 @@ from scipy.linalg import expm
 from ..errors import IntegrationError
 from ..model.frame.dynamics import OUTPUT_NAMES
 from ..model.frame.model import FrameModel
-from .numeric import interruptible, quiet_native_output
+from .interrupts import interruptible
+from .numeric import quiet_native_output
 
 #: Impact points per mapped call (the rest go in further calls): a bound on memory.
 CHUNK = 81

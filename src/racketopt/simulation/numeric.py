@@ -11,7 +11,6 @@ import contextlib
 import io
 import os
 import re
-import signal
 import sys
 import tempfile
 import threading
@@ -20,6 +19,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import IntegrationError
+from .interrupts import interruptible
 
 _local = threading.local()
 _quiet_lock = threading.RLock()
@@ -78,40 +78,6 @@ def quiet_native_output():
                 sys.stderr = _quiet_state["python_stderr"]
                 os.dup2(_quiet_state["saved"], 2)
                 os.close(_quiet_state["saved"])
-
-
-@contextlib.contextmanager
-def interruptible():
-    """Let Ctrl-C stop compiled code that swallows it: raise :class:`KeyboardInterrupt` when the block ends.
-
-    CasADi checks for Ctrl-C inside IPOPT, ends the solve with ``NonIpopt_Exception_Thrown`` and
-    returns as if the start had merely failed. Inside this block a SIGINT is recorded (and raised
-    as usual, so pure Python stops at once); when the block ends after one, however the compiled
-    code ended (an error it raised included), :class:`KeyboardInterrupt` is raised. Only in the main thread, and only where
-    Ctrl-C has Python's default handler: a worker process that ignores it keeps ignoring it.
-    Nested uses share the outer one.
-    """
-    if threading.current_thread() is not threading.main_thread() or \
-            signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
-        yield
-        return
-    seen = []
-
-    def handler(signum, frame):
-        seen.append(signum)
-        raise KeyboardInterrupt
-
-    previous = signal.signal(signal.SIGINT, handler)
-    try:
-        yield
-    except Exception:  # the error a swallowed Ctrl-C left behind (e.g. "KeyboardInterruptException")
-        if seen:
-            raise KeyboardInterrupt from None
-        raise
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    if seen:
-        raise KeyboardInterrupt
 
 
 def native_call(function, **kwargs):
