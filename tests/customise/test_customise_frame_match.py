@@ -74,8 +74,11 @@ def test_match_writes_the_frame_before_and_after_and_a_frame_config_with_the_lea
     from racketopt.report.match import match_and_write
 
     lines = []
-    result = match_and_write(ASKED, frame_target, tmp_path, ("12_oclock", "3_9_oclock", "handle"), 20.0,
+    from racketopt.customise.match import DEFAULT_POSITIONS
+
+    result = match_and_write(ASKED, frame_target, tmp_path, DEFAULT_POSITIONS, 20.0,
                              {"mass_g": 1.0, "balance_cm": 0.1, "swingweight_kgcm2": 1.0}, 0.5, log=lines.append)
+    assert result.status == "matched"  # (at three places only it cannot be: 331.2 g at the least)
     record = json.loads((tmp_path / "match.json").read_text())
     assert record["model"] == "frame" and record["provenance"]["model"]["kind"] == "frame"
     after = record["spec_sheets"]["matched"]

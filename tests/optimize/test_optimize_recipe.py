@@ -269,3 +269,29 @@ def test_the_recipe_lands_near_the_target_not_on_the_edge_of_its_tolerance():
     got = (out["lead_g.12_oclock"], out["lead_g.butt_cap"])
     assert got == pytest.approx(best, abs=1e-12)
     assert abs(balance(*got) - target) < 0.5 * tol < abs(balance(*nearest) - target)  # 0.04 cm, not 0.09
+
+
+def test_the_integer_program_keeps_highs_own_printing_off_stdout(monkeypatch, capfd):
+    """HiGHS printed "HighsMipSolverData::transformNewIntegerFeasibleSolution tmpSolver.run();" on stdout between a
+    match's lines (HiGHS issue 2783, printed even when silenced): the file descriptor itself is silenced."""
+    import os
+
+    import numpy as np
+    from scipy.optimize import LinearConstraint
+
+    import racketopt.optimize.rounding as rounding
+
+    real = rounding.milp
+
+    def printing_milp(*args, **kwargs):
+        os.write(1, b"HighsMipSolverData::transformNewIntegerFeasibleSolution tmpSolver.run();\n")  # as C++ does
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(rounding, "milp", printing_milp)
+    print("before", flush=True)
+    res = rounding.quiet_milp(np.array([1.0, 1.0]), constraints=LinearConstraint(np.array([[1.0, 2.0]]), 3.0, np.inf),
+                              integrality=np.ones(2))
+    print("after")
+    out, _err = capfd.readouterr()
+    assert out == "before\nafter\n"
+    assert res.fun == 2.0  # x = (1, 1): the program itself is solved as before

@@ -14,31 +14,16 @@ reachable with the others at their targets, the lead that reaches that, and the 
 
 from __future__ import annotations
 
-import os
-import sys
-from contextlib import contextmanager
-
 import numpy as np
-from scipy.optimize import Bounds, LinearConstraint, milp
+from scipy.optimize import Bounds, LinearConstraint
+
+from ..optimize.rounding import quiet_milp
 
 KEYS = ("mass_g", "balance_cm", "swingweight_kgcm2")
 WORDS = {"mass_g": "mass", "balance_cm": "balance", "swingweight_kgcm2": "swingweight"}
 UNITS = {"mass_g": "g", "balance_cm": "cm", "swingweight_kgcm2": "kg cm^2"}
 DIGITS = {"mass_g": 1, "balance_cm": 2, "swingweight_kgcm2": 1}
 _BISECT = 1e-6  # cm: the balance's bisection stops this close
-
-
-@contextmanager
-def _quiet():
-    """File descriptor 1 to /dev/null: HiGHS's branch and bound prints a debug line of its own there."""
-    sys.stdout.flush()
-    saved, null = os.dup(1), os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(null, 1)
-        yield
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved), os.close(null)
 
 
 def _rows(base, at_cm, key):
@@ -73,10 +58,10 @@ def _solve(base, at_cm, held, max_g, max_places, cost, extra=None):
     capped = max_places is not None and max_places < n  # else the binaries play no role: a linear program
     if capped:
         A.append(np.r_[np.zeros(n), np.ones(n)]), lo.append(-np.inf), hi.append(float(max_places))
-    with _quiet():
-        res = milp(np.r_[cost, np.zeros(n)], constraints=LinearConstraint(np.array(A), np.array(lo), np.array(hi)),
-                   integrality=np.r_[np.zeros(n), np.full(n, 1.0 if capped else 0.0)],
-                   bounds=Bounds(np.zeros(2 * n), np.r_[np.full(n, max_g), np.ones(n)]), options={"mip_rel_gap": 0.0})
+    res = quiet_milp(np.r_[cost, np.zeros(n)], constraints=LinearConstraint(np.array(A), np.array(lo), np.array(hi)),
+                     integrality=np.r_[np.zeros(n), np.full(n, 1.0 if capped else 0.0)],
+                     bounds=Bounds(np.zeros(2 * n), np.r_[np.full(n, max_g), np.ones(n)]),
+                     options={"mip_rel_gap": 0.0})
     return None if res.x is None else np.clip(res.x[:n], 0.0, max_g)
 
 

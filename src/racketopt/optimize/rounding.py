@@ -29,6 +29,8 @@ from __future__ import annotations
 
 import itertools
 import math
+import os
+import sys
 
 import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, milp
@@ -50,6 +52,22 @@ REACH = 1
 MAX_COMBINATIONS = 200_000
 _INSET = 1e-6  # the tolerance rows drawn this fraction of a tolerance inside: HiGHS accepts rows 1e-7 outside
 
+
+
+def quiet_milp(*args, **kwargs):
+    """``scipy.optimize.milp(*args, **kwargs)`` with file descriptor 1 sent to /dev/null while it runs.
+
+    HiGHS's branch and bound prints a debug line of its own to stdout even when silenced
+    ("HighsMipSolverData::transformNewIntegerFeasibleSolution tmpSolver.run();", HiGHS issue 2783).
+    """
+    sys.stdout.flush()
+    saved, null = os.dup(1), os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 1)
+        return milp(*args, **kwargs)
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved), os.close(null)
 
 def _grid(lower: float, upper: float, step: float) -> tuple[int, int]:
     """The first and last multiple of ``step`` in [lower, upper], in steps."""
@@ -134,10 +152,10 @@ def _match_milp(base, at_cm, ref, tol, top, mass_hat, closest, max_places):
     else:
         cost[:n], cost[n:a], cost[a:a + 3] = LEAD_COST, PLACE_COST, 1.0
     upper_a = [np.inf if j in misses else 0.0 for j in range(3)]
-    res = milp(cost, constraints=LinearConstraint(np.array(A), np.array(lo), np.array(hi)),
-               integrality=np.r_[np.ones(2 * n), np.zeros(4)],
-               bounds=Bounds(np.zeros(nv), np.r_[top["k"], np.ones(n), upper_a, np.inf]),
-               options={"mip_rel_gap": 0.0})
+    res = quiet_milp(cost, constraints=LinearConstraint(np.array(A), np.array(lo), np.array(hi)),
+                     integrality=np.r_[np.ones(2 * n), np.zeros(4)],
+                     bounds=Bounds(np.zeros(nv), np.r_[top["k"], np.ones(n), upper_a, np.inf]),
+                     options={"mip_rel_gap": 0.0})
     return None if res.x is None else np.round(res.x[:n]).astype(int)
 
 

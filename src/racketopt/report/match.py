@@ -22,6 +22,11 @@ from ..customise.match import MATCHED, MISS_DIGITS, UNITS, Match, match, miss_wo
 from ..optimize.recipe_text import caveat_notes, instructions, notes, spec_table, spots_table
 
 
+#: What a failed match's recipe.md and terminal say about the lead they show.
+NOT_MATCHED = ("The request is not met within its tolerances: the lead below is only the nearest the search "
+               "found, and no matched.yaml is written.")
+
+
 def _lead_items(result: Match, target, grams: dict | None = None) -> list[dict]:
     positions = lead_positions(target.racket)
     grams = result.grams if grams is None else grams
@@ -89,7 +94,12 @@ def match_markdown(reference, target, result: Match, sheets: dict, frame: dict |
     """recipe.md of a match: the steps, the rackets' spec sheets and sweet spots, the misses, what binds."""
     lead = _lead_items(result, target)
     title = f"make {target.name} match {_reference_name(reference)}"
-    lines = [f"# Recipe: {title}", "", f"Status: **{result.status}**: {result.message}.", "", "## What to do", ""]
+    if result.status == "matched":
+        lines = [f"# Recipe: {title}", "", f"Status: **{result.status}**: {result.message}.", "", "## What to do",
+                 ""]
+    else:
+        lines = [f"# Not a recipe: {title}", "", f"Status: **{result.status}**: {result.message}.", "",
+                 f"**Do not build this.** {NOT_MATCHED}", "", "## The nearest lead found (misses the request)", ""]
     lines += [f"{i}. {step}" for i, step in enumerate(instructions(lead, None), 1)]
     cap = "any number of places" if result.max_places is None else f"at most {result.max_places} places"
     lines += ["", f"Lead at {places_used(result.grams)} places ({cap}).", *(["", *one_more_place_lines(result, target)]
@@ -164,15 +174,19 @@ def match_and_write(reference, target, out, positions, max_g: float, tolerances:
         record = provenance(target, reference_config=reference_config, method=method)
         kept = None
     write_text(out / "recipe.md", match_markdown(reference, target, result, sheets, frame))
-    header = [f"{target.name} with the lead of racketopt match ({result.status}) to match {name}:",
-              *("  " + step for step in instructions(lead, None)), *([kept] if kept else [])]
-    write_text(out / "matched.yaml", config_text(data, header))
+    written = ["recipe.md", "match.json"]
+    if result.status == "matched":  # a failed match leaves no racket config to build or to simulate as matched
+        header = [f"{target.name} with the lead of racketopt match ({result.status}) to match {name}:",
+                  *("  " + step for step in instructions(lead, None)), *([kept] if kept else [])]
+        write_text(out / "matched.yaml", config_text(data, header))
+        written.append("matched.yaml")
     more = result.one_more_place
     write_json(out / "match.json", {
         "status": result.status, "message": result.message,
         "reference": reference.source if not isinstance(reference, dict) else None,
         "targets": {k: result.reference.get(k) for k in MATCHED}, "target": target.source,
-        "lead": lead, "lead_total_g": sum(result.grams.values()), "places": places_used(result.grams),
+        "lead": lead, "not_usable_because": None if result.status == "matched" else NOT_MATCHED,
+        "lead_total_g": sum(result.grams.values()), "places": places_used(result.grams),
         "max_places": result.max_places, "resolution_g": resolution_g, "max_g": max_g,
         "one_more_place": None if more is None else {**more, "text": one_more_place_lines(result, target)[0]},
         "unreachable": result.unreachable,
@@ -180,7 +194,10 @@ def match_and_write(reference, target, out, positions, max_g: float, tolerances:
                     "miss": result.miss, "tolerances": result.tolerances, "units": UNITS},
         "model": target.kind, "spec_sheets": sheets, "matched_params": result.params.as_dict(),
         "provenance": record})
+    asked = "asked" if isinstance(reference, dict) else "reference"
     log(f"{result.status}: {result.message}")
+    if result.status != "matched":
+        log(f"NO RECIPE TO BUILD: {NOT_MATCHED} The nearest lead found:")
     for step in instructions(lead, None):
         log(f"  {step}")
     for k in MATCHED:
@@ -188,7 +205,7 @@ def match_and_write(reference, target, out, positions, max_g: float, tolerances:
         if k not in result.reference:
             log(f"  {k:<18} free               matched {result.matched[k]:8.{d}f}")
             continue
-        log(f"  {k:<18} reference {result.reference[k]:8.{d}f}  matched {result.matched[k]:8.{d}f}  "
+        log(f"  {k:<18} {asked:<9} {result.reference[k]:8.{d}f}  matched {result.matched[k]:8.{d}f}  "
             f"miss {miss_words(k, result.miss[k], result.tolerances[k]).split(' by ', 1)[1]}")
     for line in one_more_place_lines(result, target):
         log(f"  {line}")
@@ -198,5 +215,5 @@ def match_and_write(reference, target, out, positions, max_g: float, tolerances:
         log(f"  the frame (frame model){'':<18}" + "".join(f"{h:>11}" for h in heads))
         for label, cells in frame_rows(frame):
             log(f"  {label:<41}" + "".join(f"{c:>11}" for c in cells))
-    log(f"wrote recipe.md, match.json and matched.yaml to {out}")
+    log(f"wrote {', '.join(written[:-1])} and {written[-1]} to {out}")
     return result
