@@ -71,6 +71,36 @@ def test_with_racket_every_spot_is_in_cm_from_the_tip(tmp_path, pure_drive_yaml)
     lines = sweep_lines(spots, cfg)
     assert lines[2] == "three sweet spots (cm from the tip):"
     assert sum("cm from the tip (p = " in line for line in lines[3:]) == 3
+    # the summary's own sweet spot (the vibration curve's) carries the caveat too, not only sweet_spots
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert "not validated on a real frame" in summary["sweet_spot_caveat"]
+
+
+def test_the_sweep_figure_carries_the_caveat_of_its_sweet_spot(tmp_path, pure_drive_yaml, monkeypatch):
+    """sweep.png showed the lumped vibration spot on a real frame (in the throat) with no word of its caveat."""
+    import racketopt.plots as plots
+
+    drawn = {}
+    real = plots.sweet_spot_figure
+
+    def spy(*args, **kwargs):
+        drawn["fig"] = fig = real(*args, **kwargs)
+        return fig
+
+    monkeypatch.setattr(plots, "sweet_spot_figure", spy)
+    cfg = loads(pure_drive_yaml() + "sweep: {points: 21}\n", "pure_drive.yaml")
+    write_sweep(cfg, tmp_path)
+    fig = drawn["fig"]
+    texts = [t.get_text() for t in fig.texts] + [fig.axes[0].get_title()]
+    assert any(t.startswith("Caveat: not validated on a real frame") for t in texts)
+    assert "not validated on a real frame: see below" in fig.axes[0].get_title()
+    assert json.loads((tmp_path / "summary.json").read_text())["sweet_spot_caveat"].startswith("not validated")
+
+
+def test_without_a_racket_the_paper_s_sweet_spot_has_no_caveat(paper_sweep):
+    """The paper's rod (no racket section): its vibration sweet spot is the paper's own, with no caveat."""
+    _cfg, _spots, out = paper_sweep
+    assert json.loads((out / "summary.json").read_text())["sweet_spot_caveat"] is None
 
 
 def test_missing_rebounds_are_empty_cells_with_a_message(tmp_path, paper_config_path):

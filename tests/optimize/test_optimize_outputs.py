@@ -14,7 +14,9 @@ from racketopt.optimize import solve_and_write
 #: The keys of result.json before the spec sheets (a config without a racket section).
 RESULT_KEYS = ["status", "message", "formulation", "contact", "objective", "design", "baseline_design", "variables",
                "sweet_spot", "constraints", "objective_sensitivity", "solver", "provenance"]
-SWEET_SPOT_KEYS = ["baseline", "optimum", "target", "width_level", "width_baseline", "width_optimum", "units"]
+#: (``caveat``: issue 22, item 8; None for both designs on the paper's rod)
+SWEET_SPOT_KEYS = ["baseline", "optimum", "target", "caveat", "width_level", "width_baseline", "width_optimum",
+                   "units"]
 
 ONE_VAR = {"name": "one_variable", "model": {"formulation": "paper", "contact": "linear"},
            "sweep": {"points": 41},
@@ -132,3 +134,25 @@ def test_a_power_constraint_on_paper_carries_its_caveat_in_the_table_and_result_
 
     written = {c["name"]: c for c in json.loads(json.dumps(plain(result.as_dict())))["constraints"]}
     assert written["rebound_speed"]["caveat"] == by_name["rebound_speed"]["caveat"]  # result.json: beside the value
+
+
+def test_result_json_carries_the_caveat_of_its_sweet_spot_and_objective(pure_drive_yaml):
+    """result.json's top-level sweet_spot and objective had no caveat field while the constraint table had one."""
+    from racketopt.config import loads as load_text
+    from racketopt.config.caveats import FRAME_CAVEATS
+    from racketopt.io import plain
+    from racketopt.optimize.solver import SolveResult
+    from racketopt.optimize.verification import verify
+
+    cfg = load_text(pure_drive_yaml() + "sweep: {points: 21}\ndesign:\n  variables: {k3: [3.0e+4, 1.2e+5]}\n"
+                    "  objective: {name: min_peak, p: 0.05}\n", "pure_drive.yaml")
+    checked = verify(cfg, cfg.params)
+    result = SolveResult("optimal", "a verified baseline", cfg, cfg.params, cfg.params, checked, checked, [], 0.0, 0, 0.0)
+    written = json.loads(json.dumps(plain(result.as_dict())))
+    assert written["objective"]["caveat"] == FRAME_CAVEATS["vibration"]  # the lumped model on a real frame
+    assert FRAME_CAVEATS["vibration"] in written["sweet_spot"]["caveat"]["optimum"]
+    paper = from_dict({"name": "rod", "sweep": {"points": 21},
+                       "design": {"variables": {"k3": [3.0e4, 1.2e5]}, "objective": {"name": "min_peak", "p": 0.05}}})
+    checked = verify(paper, paper.params)
+    bare = SolveResult("optimal", "", paper, paper.params, paper.params, checked, checked, [], 0.0, 0, 0.0).as_dict()
+    assert bare["objective"]["caveat"] is None and bare["sweet_spot"]["caveat"] == {"baseline": None, "optimum": None}

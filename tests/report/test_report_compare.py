@@ -254,3 +254,32 @@ def test_a_frame_comparison_shows_the_frames_numbers_in_its_words(compared_on_fr
     assert "α" not in md.split("## Notes")[0] and "not validated" not in md
     for name in ("compare.csv", "compare.md", "compare.json"):
         assert not re.search(r"\bnan\b|\binf\b", (compared_on_frame / name).read_text(), re.IGNORECASE), name
+
+
+def test_the_curves_figure_flags_a_sweet_spot_off_the_strings(tmp_path, monkeypatch):
+    """compare_curves.png marked the lumped power spots at 0.0 and 40.0 cm from the tip (on the frame at the tip,
+    in the throat) with only "not physical (paper)": which racket's spot is off the strings is now in the title."""
+    from racketopt.config.caveats import string_bed_cm
+    from racketopt.report import compare as report_compare
+
+    seen = {}
+    real = report_compare.compare_curves_figure
+
+    def spy(curves, title, notes, tags, styles):
+        seen.update(notes=notes, tags=tags)
+        return real(curves, title, notes, tags, styles)
+
+    rackets = Path(__file__).resolve().parents[2] / "configs" / "rackets"
+    pure_drive = rackets / "babolat_pure_drive_2021.yaml"
+    hits = Path(__file__).resolve().parents[2] / "configs" / "compare" / "tip_hitter.yaml"
+    monkeypatch.setattr(report_compare, "compare_curves_figure", spy)
+    code = main(["compare", "--model", "lumped", "--hits", str(hits), str(pure_drive), "--points", "21",
+                 "--out", str(tmp_path / "out")])
+    assert code == 0
+    data = json.loads((tmp_path / "out" / "compare.json").read_text())
+    spot = data["rackets"][0]["spec_sheet"]["sweet_spots"]["power"]["from_tip_cm"]
+    lo, hi = string_bed_cm(loads(pure_drive.read_text()))
+    assert not lo <= spot <= hi  # the lumped power spot on paper runs to an end of the rod
+    assert "sweet spot off the strings: babolat_pure_drive_2021" in seen["tags"]["power"]
+    assert "off the strings" not in seen["tags"]["vibration"]
+    assert any(n.startswith("babolat_pure_drive_2021: power sweet spot off the strings") for n in seen["notes"])

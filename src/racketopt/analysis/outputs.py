@@ -158,8 +158,10 @@ def write_sweep(cfg: Config, out) -> ThreeSweetSpots:
         if text:
             columns[f"{name}_caveat"] = [text] * curve.p.size
     write_columns(out / "sweep.csv", {k: np.asarray(v, dtype=object) for k, v in columns.items()})
-    save_figure(sweet_spot_figure([(cfg.name, curve)], f"Sweet-spot curve: {cfg.name}", geometry=geometry),
-                out / "sweep.png")
+    spot_text = spot_caveat(cfg, "vibration", None if geometry is None else float(geometry.from_tip(curve.sweet_spot))
+                            * 100)
+    save_figure(sweet_spot_figure([(cfg.name, curve)], f"Sweet-spot curve: {cfg.name}", geometry=geometry,
+                                  caveat=spot_text), out / "sweep.png")
     notes = sweet_spot_notes(cfg, spots)
     save_figure(three_sweet_spots_figure(spots.curves(), f"The three sweet spots: {cfg.name} "
                                          f"({cfg.spec.formulation}, {cfg.spec.contact} contact)", geometry,
@@ -167,7 +169,8 @@ def write_sweep(cfg: Config, out) -> ThreeSweetSpots:
     placed = spots.as_dict(geometry)
     for kind, note in notes.items():
         placed[kind]["note"] = note
-    write_json(out / "summary.json", {"status": "ok", **curve.as_dict(), "sweet_spots": placed, "units": SWEEP_UNITS,
+    write_json(out / "summary.json", {"status": "ok", **curve.as_dict(), "sweet_spot_caveat": spot_text,
+                                      "sweet_spots": placed, "units": SWEEP_UNITS,
                                       "provenance": provenance(cfg, design=cfg.params.as_dict())})
     return spots
 

@@ -9,7 +9,7 @@ from ..config.schema import Config
 from ..errors import Interrupted
 from ..io.files import write_columns, write_json, write_text
 from ..io.record import provenance
-from ..config.caveats import caveats, objective_kind, tag
+from ..config.caveats import caveats, objective_kind, spot_caveat, tag
 from ..config.customise import variable_baseline
 from ..config.design import objective_unit
 from ..config.derived import config_text, derived_config
@@ -127,7 +127,9 @@ def solve_and_write(cfg: Config, out, log=print) -> SolveResult:
             [("baseline", bc), ("optimum", oc)], f"{cfg.name}: sweet-spot curves (verified)",
             zone=o.zone if o.name == "wide_sweet_spot" else None,
             target=o.p if o.name in ("place_sweet_spot", "min_peak") else None,
-            geometry=cfg.racket.geometry if cfg.racket is not None else None)
+            geometry=cfg.racket.geometry if cfg.racket is not None else None,
+            caveat=spot_caveat(cfg, "vibration", None if cfg.racket is None
+                               else float(cfg.racket.geometry.from_tip(oc.sweet_spot)) * 100))
         save_figure(fig, out / "sweet_spot.png")
         written += ["curves.csv", "sweet_spot.png"]
     extra = {}

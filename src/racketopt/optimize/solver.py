@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..config.caveats import caveats, objective_kind, spot_caveat
 from ..config.customise import params_of_design, variable_baseline
 from ..config.design import objective_unit
 from ..config.params import Params
@@ -105,6 +106,7 @@ class SolveResult:
                 "peak_to_peak_optimum": _get(ov, "peak_to_peak"),
                 "nlp_value": self.nlp_objective,
                 "units": objective_unit(d.objective),
+                "caveat": caveats(self.cfg).get(objective_kind(self.cfg) or ""),
             },
             "design": self.optimum.as_dict(),
             "baseline_design": self.baseline.as_dict(),
@@ -113,6 +115,8 @@ class SolveResult:
                            "optimum": self.values.get(v.name, variable_baseline(self.cfg, v.name))}
                           for v in d.variables],
             "sweet_spot": {**sweet_spot,
+                           "caveat": {k: spot_caveat(self.cfg, "vibration", sweet_spot.get(f"{k}_from_tip_cm"))
+                                      for k in ("baseline", "optimum")},
                            "width_level": _get(bs, "level"),
                            "width_baseline": _get(bs, "width"),
                            "width_optimum": _get(os_, "width"),

@@ -6,12 +6,10 @@ nothing here computes.
 
 from __future__ import annotations
 
-import textwrap
-
 import numpy as np
 from matplotlib.figure import Figure
 
-from .style import KRAD, new_figure
+from .style import KRAD, add_caveats, new_figure
 
 
 def _far(value: float, shown: np.ndarray) -> tuple[int, float, float]:
@@ -120,18 +118,6 @@ def front_figure(quantity, objective, status, dominated, knee, baseline, labels:
         ax2.legend(fontsize=8, loc="best")
     add_caveats(fig, labels.get("caveats"))
     return fig
-
-
-def add_caveats(fig: Figure, lines) -> None:
-    """Lay the figure out, with caveat lines (red, wrapped) below its panels when there are any."""
-    text = "\n".join(textwrap.fill(f"Caveat: {line}", 160) for line in (lines or []))
-    if not text:
-        fig.tight_layout()
-        return
-    n = text.count("\n") + 1
-    fig.set_figheight(fig.get_figheight() + 0.16 * n + 0.1)
-    fig.text(0.01, 0.005, text, fontsize=7.5, va="bottom", color="C3")
-    fig.tight_layout(rect=(0, (0.16 * n + 0.15) / fig.get_figheight(), 1, 1))
 
 
 def designs_figure(quantity, designs: dict, status, title: str, quantity_label: str, jumps=None) -> Figure:

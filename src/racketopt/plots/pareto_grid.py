@@ -16,8 +16,8 @@ from matplotlib.colors import ListedColormap, Normalize
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from .pareto import add_caveats, draw_baseline
-from .style import KRAD, new_figure
+from .pareto import draw_baseline
+from .style import KRAD, add_caveats, new_figure
 
 #: Up to this many levels the lines are named in a legend; beyond it a colour bar says which is which.
 LEGEND_LEVELS = 7

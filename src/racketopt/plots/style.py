@@ -7,6 +7,7 @@ pyplot state, no global backend switch, safe in threads and in worker processes.
 from __future__ import annotations
 
 import io
+import textwrap
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -36,3 +37,15 @@ def render_png(fig: Figure, dpi: int = DPI) -> bytes:
 def save_figure(fig: Figure, path, dpi: int = DPI):
     """Render the figure and write it as a PNG file atomically; returns the path."""
     return write_bytes(path, render_png(fig, dpi))
+
+
+def add_caveats(fig: Figure, lines) -> None:
+    """Lay the figure out, with caveat lines (red, wrapped) below its panels when there are any."""
+    text = "\n".join(textwrap.fill(f"Caveat: {line}", 160) for line in (lines or []))
+    if not text:
+        fig.tight_layout()
+        return
+    n = text.count("\n") + 1
+    fig.set_figheight(fig.get_figheight() + 0.16 * n + 0.1)
+    fig.text(0.01, 0.005, text, fontsize=7.5, va="bottom", color="C3")
+    fig.tight_layout(rect=(0, (0.16 * n + 0.15) / fig.get_figheight(), 1, 1))

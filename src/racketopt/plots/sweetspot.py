@@ -14,7 +14,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from .style import KRAD, new_figure
+from .style import KRAD, add_caveats, new_figure
 
 #: Colour, label, y-axis label and factor to the axis unit of each sweet-spot curve.
 KIND_STYLE = {
@@ -44,7 +44,7 @@ def racket_axis(ax, geometry, where: str = "top"):
 
 
 def sweet_spot_figure(curves, title: str = "Sweet-spot curve", zone=None, target=None,
-                      show_width: bool = True, geometry=None) -> Figure:
+                      show_width: bool = True, geometry=None, caveat: str | None = None) -> Figure:
     """First peak-to-peak against impact point for one or more designs.
 
     Parameters
@@ -57,6 +57,9 @@ def sweet_spot_figure(curves, title: str = "Sweet-spot curve", zone=None, target
     geometry : RacketGeometry, optional
         With one, a second x axis (top) in cm from the tip, and the sweet spots also in cm
         from the tip in the legend.
+    caveat : str, optional
+        The caveat of the curves' sweet spots (:func:`racketopt.config.caveats.spot_caveat`, parts
+        joined by ``" | "``): its heads in the title, the whole below the axes in red.
     """
     fig = new_figure((11, 5))
     ax = fig.subplots()
@@ -80,13 +83,15 @@ def sweet_spot_figure(curves, title: str = "Sweet-spot curve", zone=None, target
         ax.plot([s.sweet_spot], [s.min_peak_to_peak * KRAD], "o", color=color, ms=7, label=spot)
     ax.set_xlabel(P_LABEL)
     ax.set_ylabel("first peak-to-peak of α [10³ rad/s²]")
-    ax.set_title(title)
+    parts = caveat.split(" | ") if caveat else []
+    heads = "; ".join(part.split(":")[0] for part in parts)
+    ax.set_title(f"{title}\n(sweet spot {heads}: see below)" if parts else title, color="C3" if parts else "k")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # outside: never over data
     ax.set_ylim(bottom=0)
     if geometry is not None:
         racket_axis(ax, geometry)
-    fig.tight_layout()
+    add_caveats(fig, parts)
     return fig
 
 

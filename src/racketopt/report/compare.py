@@ -196,6 +196,24 @@ def comfort_lines(c: Comparison) -> list[str]:
     return lines
 
 
+def off_strings_notes(c: Comparison, rackets) -> list[str]:
+    """``"<racket>: <kind> sweet spot off the strings: ..."`` for every sweet spot off its racket's strung face."""
+    return [f"{r.label}: {kind} sweet spot {part}" for r in rackets for kind in CRITERIA
+            for part in (_spot_caveat(r, kind) or "").split(" | ") if part.startswith("off the strings")]
+
+
+def curves_tags(c: Comparison, rackets) -> dict[str, str]:
+    """The short caveats of each kind's panel of curves: the criterion's (:func:`criterion_tag`) and which
+    rackets' sweet spot of that kind lies off the strings."""
+    tags = {}
+    for kind in CRITERIA:
+        off = [r.label for r in rackets if any(part.startswith("off the strings")
+                                               for part in (_spot_caveat(r, kind) or "").split(" | "))]
+        parts = [criterion_tag(c, kind), f"sweet spot off the strings: {', '.join(off)}" if off else ""]
+        tags[kind] = "; ".join(p for p in parts if p)
+    return tags
+
+
 def _spot_caveat(r: RacketResult, kind: str) -> str | None:
     """A sweet spot's caveat (its kind's, off the strings) from the racket's spec sheet."""
     return None if r.sheet is None else r.sheet.caveats.get(kind)
@@ -325,8 +343,8 @@ def build_compare(c: Comparison) -> Report:
     if ok:
         curves = [RacketCurves(r.label, r.cfg.racket.geometry, r.spots.curves(), *_density(r)) for r in ok]
         fig = compare_curves_figure(curves, "Vibration, shock and power curves on one racket axis "
-                                    "(each racket's own curves and hit density)", c.notes,
-                                    {kind: criterion_tag(c, kind) for kind in CRITERIA}, _words(c)["styles"])
+                                    "(each racket's own curves and hit density)", [*c.notes, *off_strings_notes(c, ok)],
+                                    curves_tags(c, ok), _words(c)["styles"])
         rep.figure("compare_curves.png", render_png(fig), "The three curves of every racket over the distance "
                    "from the tip, each sweet spot marked; shaded: the hit density on each frame (right axis).")
     bars = {kind: [CriterionBar(*(None,) * 4, c.ranks[kind][i]) if kind not in r.stats else
@@ -342,8 +360,7 @@ def build_compare(c: Comparison) -> Report:
     notes = list(c.notes)
     for r in ok:
         notes += [f"{r.label}: {m}" for m in r.sheet.messages]
-        notes += [f"{r.label}: {kind} sweet spot {part}" for kind in CRITERIA
-                  for part in (_spot_caveat(r, kind) or "").split(" | ") if part.startswith("off the strings")]
+        notes += off_strings_notes(c, [r])
         notes += [f"{r.label}: {s.message}" for s in r.stats.values() if s.message]
     rep.ul(notes or ["none"])
     rep.h(2, "How it was computed")
