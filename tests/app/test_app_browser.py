@@ -208,6 +208,16 @@ def _number(page, label: str) -> tuple[float, float]:
     return float(cells[1].replace(",", "")), float(cells[2].replace(",", ""))
 
 
+def _beside_and_not_applied(page, box, note, label):
+    """The message is inside the window as the page opens, right under its box, whose title says it is
+    not applied (issue 22, item 13)."""
+    where, size = note.bounding_box(), page.viewport_size
+    assert 0 <= where["y"] and where["y"] + where["height"] <= size["height"]      # seen without scrolling
+    box_where = box.bounding_box()
+    assert abs(where["y"] - (box_where["y"] + box_where["height"])) < 60          # right under its box
+    assert "not applied" in label.inner_text()
+
+
 def test_lead_tape_changes_the_spec_sheet_as_the_parallel_axis_theorem_says(racket_page, tmp_path):
     import racketopt as ro
     from racketopt.config.customise import standard_positions
@@ -232,6 +242,9 @@ def test_lead_tape_changes_the_spec_sheet_as_the_parallel_axis_theorem_says(rack
     page.locator(".note-lead_g-12_oclock .msg").wait_for(timeout=30_000)
     assert "must be 0 to 100 g" in page.locator(".note-lead_g-12_oclock .msg").inner_text()
     assert _spot(page) == settled
+    _beside_and_not_applied(page, entry, page.locator(".note-lead_g-12_oclock .msg"),
+                            page.locator(".entry-lead_g-12_oclock label"))
+    assert entry.input_value() == "-2"                                   # the box keeps what was typed
     # saved (a bare name: results/<config name>/ of the server's working folder), the customised
     # racket validates and carries the lead
     name = f"browser_leaded_{os.getpid()}.yaml"
@@ -263,14 +276,11 @@ def test_a_bad_spec_sheet_value_shows_its_message_beside_the_box_without_scrolli
     note = page.locator(".note-spec-swingweight_kgcm2 .msg")
     note.wait_for(timeout=30_000)
     assert "racket.spec.swingweight_kgcm2" in note.inner_text()
-    where, size = note.bounding_box(), page.viewport_size
-    assert 0 <= where["y"] and where["y"] + where["height"] <= size["height"]      # seen without scrolling
-    box_where = box.bounding_box()
-    assert abs(where["y"] - (box_where["y"] + box_where["height"])) < 60          # right under its box
-    assert "not applied" in page.locator(".spec-swingweight_kgcm2 label").inner_text()
+    _beside_and_not_applied(page, box, note, page.locator(".spec-swingweight_kgcm2 label"))
     box.fill("320")
     box.press("Enter")
-    page.wait_for_function("() => !document.querySelector('.note-spec-swingweight_kgcm2 .msg')", timeout=30_000)
+    note.wait_for(state="detached", timeout=30_000)
+    assert "not applied" not in page.locator(".spec-swingweight_kgcm2 label").inner_text()
 
 
 FRAME = ROOT / "configs" / "frame_worst_vibration_pure_drive.yaml"
@@ -306,3 +316,21 @@ def test_a_frame_config_s_page_renders_its_figures_and_follows_a_knob(frame_page
     _wait_change(frame_page, updates, before, timeout=60.0)
     assert _number(frame_page, "string tension") == (55.0, 40.0)
     assert frame_page.locator(".note-tension_lb .msg").count() == 0
+
+
+def test_a_bad_frame_spec_sheet_value_is_beside_its_box_which_says_it_is_not_applied(frame_page):
+    """Issue 22, item 13 on the frame page: the spec sheet's box keeps the bad value and says it is not
+    applied, its one line right under it and inside the window."""
+    page = frame_page
+    box = page.locator(".spec-mass_g input")
+    good = box.input_value()
+    box.fill("-5")
+    box.press("Enter")
+    note = page.locator(".note-spec-mass_g .msg")
+    note.wait_for(timeout=30_000)
+    assert "racket.spec.mass_g" in note.inner_text() and box.input_value() == "-5"
+    _beside_and_not_applied(page, box, note, page.locator(".spec-mass_g label"))
+    box.fill(good)
+    box.press("Enter")
+    note.wait_for(state="detached", timeout=60_000)        # (a CSS query of the document misses Bokeh's shadow DOM)
+    assert "not applied" not in page.locator(".spec-mass_g label").inner_text()

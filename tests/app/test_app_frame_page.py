@@ -11,6 +11,7 @@ from bokeh.document import Document  # noqa: E402
 
 from racketopt.app import FrameExplorerSession  # noqa: E402
 from racketopt.app.frame_page import CURVES_TAB, MODES_TAB, FramePage  # noqa: E402
+from racketopt.app.frame_session import FRAME_KNOBS  # noqa: E402
 
 SMALL = {"model.frame.elements": 16, "model.frame.bending_modes": 4, "model.frame.window_ms": 20,
          "model.frame.samples": 100}
@@ -28,7 +29,7 @@ def page(frame_config):
 
 
 def _move(page, name: str, value):
-    slider = page.knob_widgets[name][0]
+    slider = page.sliders[name]
     slider.value = value
     slider.set_from_json("value_throttled", value)       # as the server applies the browser's patch
     page._apply_pending()
@@ -38,7 +39,7 @@ def test_a_knob_computes_once_and_the_page_shows_the_session_s_numbers(page):
     _move(page, "tension_lb", 48.5)
     assert len(page.calls) == 1 and not page._pending
     assert page.session.current.racket.spec.tension_lb == 48.5
-    assert page.knob_widgets["tension_lb"][1].value == "48.5"
+    assert page.entries["tension_lb"].box.value == "48.5"
     v, data = page.session.current_views, page.tab_sources[CURVES_TAB].data
     n = v.from_tip_cm.size
     assert np.array_equal(data["axis"][:n], v.from_tip_cm) and np.isnan(data["axis"][n:]).all()
@@ -52,15 +53,40 @@ def test_a_knob_computes_once_and_the_page_shows_the_session_s_numbers(page):
 
 def test_a_bad_value_is_its_message_beside_the_knob_and_nothing_moves(page):
     before = page.sweet_text.text
-    entry, note = page.knob_widgets["v0"][1], page.knob_widgets["v0"][2]
+    entry, note = page.entries["v0"].box, page.entries["v0"].note
     entry.value = "500"
     page._apply_pending()
     assert "model.params.v0" in note.text and "1 to 80 m/s" in note.text
     assert page.sweet_text.text == before and page.session.current is page.session.baseline
-    ra, ra_note = page.knob_widgets["ra"][1], page.knob_widgets["ra"][2]
+    ra, ra_note = page.entries["ra"].box, page.entries["ra"].note
     ra.value = "abc"
     page._apply_pending()
     assert "racket.spec.ra" in ra_note.text and page.session.current is page.session.baseline
+
+
+@pytest.mark.parametrize("name, value", [("mass_g", "-5"), ("balance_cm", "330"), ("tension_lb", "500")])
+def test_a_bad_entry_stays_in_its_box_which_says_it_is_not_applied(page, name, value):
+    """Issue 22, item 13 on the frame page: the box keeps the bad value and its title says it is not applied,
+    the message beside it; another knob's move leaves that box alone; a good value clears both."""
+    entry, before = page.entries[name], page.sweet_text.text
+    label, good = entry.box.title, entry.box.value
+    entry.box.value = value
+    page._apply_pending()
+    assert FRAME_KNOBS[name][0] in entry.note.text and "class='msg'" in entry.note.text
+    assert "not applied" in entry.box.title and entry.box.value == value
+    assert page.sweet_text.text == before and page.session.current is page.session.baseline
+    _move(page, "v0", 30.0)                                  # another knob: the page's update keeps the bad text
+    assert entry.box.value == value and "not applied" in entry.box.title
+    entry.box.value = good
+    page._apply_pending()
+    assert entry.note.text == "" and entry.box.title == label
+
+
+def test_the_tension_slider_spans_the_config_s_stringing_range(page):
+    from racketopt.config.unit_slips import TENSION_RANGE_LB
+
+    slider = page.sliders["tension_lb"]
+    assert (slider.start, slider.end) == TENSION_RANGE_LB == (30.0, 90.0)
 
 
 def test_a_knob_draws_the_first_pass_then_its_refined_sweet_spots(page):

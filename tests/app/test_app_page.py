@@ -36,7 +36,7 @@ def page():
 
 def _move(page, name: str, value: float):
     """What a slider release does: the browser's value_throttled arrives, Bokeh's next tick updates."""
-    slider = page.knob_widgets[name][0]
+    slider = page.sliders[name]
     slider.value = value
     slider.set_from_json("value_throttled", value)  # as the server applies the browser's patch
     assert page._scheduled  # the update waits for the next tick
@@ -49,7 +49,7 @@ def test_a_slider_move_computes_the_views_once(page):
     # the page moves the typed entry to the new value; that must not compute the design again
     assert len(page.calls) == 1 and not page._scheduled and not page._pending
     assert page.session.current.params.k1 == k1 * 1.02  # the slider's value, not the entry's 6-digit text
-    assert page.knob_widgets["k1"][1].value == f"{k1 * 1.02:.6g}"
+    assert page.entries["k1"].box.value == f"{k1 * 1.02:.6g}"
 
 
 def test_only_the_shown_tab_gets_new_data_and_a_hidden_one_gets_it_when_shown(page):
@@ -106,14 +106,72 @@ def test_a_bad_spec_sheet_entry_says_so_beside_its_box_and_is_not_applied():
     last good sheet; a good value clears both."""
     session = ExplorerSession.from_path(ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml")
     page = ExplorerPage(session, Document())
-    entry, note, label = page.spec_widgets["swingweight_kgcm2"]
+    entry = page.entries["racket.spec.swingweight_kgcm2"]
+    box, note, label = entry.box, entry.note, entry.title
     before = session.current_views.sweet_spot
-    entry.value = "-5"
+    box.value = "-5"
+    page._apply_pending()
     assert "racket.spec.swingweight_kgcm2" in note.text and "class='msg'" in note.text
-    assert "not applied" in entry.title and page.message.text == ""
+    assert "not applied" in box.title and page.message.text == ""
     assert session.current_views.sweet_spot == before
-    entry.value = "325"
-    assert note.text == "" and entry.title == label
+    box.value = "325"
+    page._apply_pending()
+    assert note.text == "" and box.title == label
+
+
+@pytest.fixture()
+def racket_page():
+    """The lumped page of the catalogue frame (the file says kind: frame), with its lead and tension knobs."""
+    from racketopt.config import load
+
+    cfg = load(ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml").with_changes({"model.kind": "lumped"})
+    return ExplorerPage(ExplorerSession(cfg), Document())
+
+
+@pytest.mark.parametrize("name, value, text", [("lead_g.12_oclock", "-5", "must be 0 to 100 g"),
+                                               ("string_tension_lb", "500", "must be 30 to 90 lb"),
+                                               ("c", "-5", "model.params.c: must not be negative")])
+def test_a_bad_knob_entry_stays_in_its_box_which_says_it_is_not_applied(racket_page, name, value, text):
+    """Issue 22, item 13 on the lumped page's typed entries: the bad value stays in the box, whose title
+    says it is not applied, its message beside it; another knob's move leaves that box alone; a good
+    value clears both."""
+    page = racket_page
+    entry, slider = page.entries[name], page.sliders[name]
+    before, good = page.session.current_views.sweet_spot, slider.value
+    entry.box.value = value
+    page._apply_pending()
+    assert text in entry.note.text and "class='msg'" in entry.note.text and page.message.text == ""
+    assert entry.box.title == "not applied" and entry.box.value == value
+    assert slider.value == good and page.session.current_views.sweet_spot == before
+    page.entries["lead_g.handle"].box.value = "3"     # another knob: the page's update keeps the bad text
+    page._apply_pending()
+    assert entry.box.value == value and entry.box.title == "not applied"
+    entry.box.value = f"{good:g}"
+    page._apply_pending()
+    assert entry.note.text == "" and entry.box.title == "\u00a0"
+
+
+def test_the_tension_knob_spans_the_config_s_stringing_range(racket_page):
+    """Issue 22, item 13: the explorer took 10 to 100 lb (its slider 30 to 75) where a config takes 30 to 90."""
+    from racketopt.config.unit_slips import TENSION_RANGE_LB
+
+    slider = racket_page.sliders["string_tension_lb"]
+    assert (slider.start, slider.end) == TENSION_RANGE_LB == (30.0, 90.0)
+    assert racket_page.session.set_custom("string_tension_lb", 20)[0] is False
+    assert racket_page.session.set_custom("string_tension_lb", 85) == (True, "")
+
+
+def test_back_to_the_baseline_clears_every_mark_and_puts_the_baseline_in_every_box(racket_page):
+    page = racket_page
+    sheet, lead = page.entries["racket.spec.mass_g"], page.entries["lead_g.handle"]
+    baseline = sheet.box.value
+    sheet.box.value = "330"
+    lead.box.value = "-1"
+    page._apply_pending()
+    assert page.session.current.racket.spec.mass_g == 330 and lead.box.title == "not applied"
+    page._reset()
+    assert sheet.box.value == baseline and lead.box.value == "0" and lead.note.text == ""
+    assert lead.box.title == "\u00a0"
 
 
 def test_the_solve_note_reads_at_the_bench_s_resolution_with_its_unit():

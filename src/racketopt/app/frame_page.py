@@ -12,14 +12,14 @@ import html
 
 import numpy as np
 from bokeh.layouts import column, row
-from bokeh.models import Button, ColumnDataSource, Div, Range1d, Select, Slider, TabPanel, Tabs, TapTool, TextInput
+from bokeh.models import Button, ColumnDataSource, Div, Range1d, Select, Slider, TabPanel, Tabs, TapTool
 from bokeh.plotting import figure
 
 from ..analysis.frame_outputs import LABELS
 from ..config.frame_section import HANDS
 from ..units import bench_value
 from .frame_session import FRAME_KNOBS, FRAME_RANGES, FrameExplorerSession, FrameViews
-from .page import BASELINE, CURRENT, PAGE_TEMPLATE, _numbers_html, steady_range
+from .page import BASELINE, CURRENT, NOTE, PAGE_TEMPLATE, Entry, _numbers_html, knob_entry, spec_entry, steady_range
 from .sources import padded
 
 #: The tabs of views, in the order the page shows them.
@@ -27,7 +27,6 @@ CURVES_TAB, MODES_TAB = 0, 1
 #: Colours of the three measures and of the modes.
 MEASURE_COLORS = {"vibration": "#d62728", "shock": "#9467bd", "power": "#2ca02c"}
 MODE_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c")
-NOTE = {"color": "#b00020", "font-size": "90%"}
 
 
 def curves_tab(v: FrameViews) -> dict:
@@ -89,8 +88,10 @@ class FramePage:
                            width=640, height=560, disable_math=True)
         self.frequencies = Div(text=_frequencies_html(session.current_views), width=640, disable_math=True)
         self.message = Div(text="", name="message", styles={"color": "#b00020"})
-        #: Knob name -> (slider or None, entry or select, its message).
-        self.knob_widgets: dict[str, tuple] = {}
+        #: Knob name -> its slider.
+        self.sliders: dict[str, Slider] = {}
+        #: Knob name -> its typed entry (the sliders' and the spec sheet's).
+        self.entries: dict[str, Entry] = {}
         self._pending: dict[str, object] = {}
         self._scheduled = False
         self._refreshing = False
@@ -113,12 +114,10 @@ class FramePage:
         lo, hi = min(lo, value), max(hi, value)
         slider = Slider(start=lo, end=hi, value=value, step=step, title=label, format="0[.]0", width=330,
                         name=f"slider_{name}", css_classes=[f"knob-{name}"])
-        entry = TextInput(value=_entry_text(name, value), width=110, name=f"entry_{name}", css_classes=[f"entry-{name}"])
-        note = Div(text="", name=f"note_{name}", styles=NOTE, width=330, height=18, css_classes=[f"note-{name}"])
         slider.on_change("value_throttled", lambda _a, _o, new, n=name: self._set(n, new))
-        entry.on_change("value", lambda _a, _o, new, n=name: self._set(n, new))
-        self.knob_widgets[name] = (slider, entry, note)
-        return column(row(slider, entry), note)
+        entry = knob_entry(name, _entry_text(name, value), lambda new, n=name: self._set(n, new))
+        self.sliders[name], self.entries[name] = slider, entry
+        return column(row(slider, entry.box), entry.note)
 
     def _layout(self):
         knobs = self.session.knobs()
@@ -130,22 +129,18 @@ class FramePage:
         items.append(self._numeric_knob("v0", FRAME_KNOBS["v0"][1], lo, hi, 0.5, float(knobs["v0"])))
         hand = Select(title="the racket in the hand (held) or hanging free", value=knobs["hand"], options=list(HANDS), name="hand",
                       css_classes=["select-hand"])
-        hand_note = Div(text="", styles=NOTE, width=330, css_classes=["note-hand"])
+        self.hand, self.hand_note = hand, Div(text="", styles=NOTE, width=330, css_classes=["note-hand"])
         hand.on_change("value", lambda _a, _o, new: self._set("hand", new))
-        self.knob_widgets["hand"] = (None, hand, hand_note)
-        items += [column(hand, hand_note), Div(text="<h3>Stringing</h3>")]
+        items += [column(hand, self.hand_note), Div(text="<h3>Stringing</h3>")]
         lo, hi = FRAME_RANGES["tension_lb"]
         items.append(self._numeric_knob("tension_lb", FRAME_KNOBS["tension_lb"][1], lo, hi, 0.5,
                                         float(knobs["tension_lb"])))
         items.append(Div(text="<h3>Spec sheet</h3><p>the frame is fitted to these (docs/frame.md)</p>"))
         for name in ("mass_g", "balance_cm", "swingweight_kgcm2", "ra", "frequency_hz"):
             if name in knobs:
-                entry = TextInput(title=FRAME_KNOBS[name][1], value=f"{knobs[name]:g}", width=200,
-                                  name=f"spec_{name}", css_classes=[f"spec-{name}"])
-                note = Div(text="", styles=NOTE, width=330, css_classes=[f"note-{name}"])
-                entry.on_change("value", lambda _a, _o, new, n=name: self._set(n, new))
-                self.knob_widgets[name] = (None, entry, note)
-                items.append(column(entry, note))
+                entry = spec_entry(name, FRAME_KNOBS[name][1], f"{knobs[name]:g}", lambda new, n=name: self._set(n, new))
+                self.entries[name] = entry
+                items.append(column(entry.box, entry.note))     # its message beside it
         reset = Button(label="back to the baseline", name="reset")
         reset.on_click(self._reset)
         items += [reset, self.message]
@@ -231,8 +226,10 @@ class FramePage:
                 ok, message = self.session.choose_point(value)
             else:
                 ok, message = self.session.set_knob(name, value)
-            note = self.knob_widgets[name][2]
-            note.text = "" if ok else f"<span class='msg'>{html.escape(message)}</span>"
+            if name in self.entries:
+                self.entries[name].report(ok, message)
+            else:
+                self.hand_note.text = "" if ok else f"<span class='msg'>{html.escape(message)}</span>"
             changed = changed or ok
         if changed:
             self.refresh()
@@ -271,8 +268,9 @@ class FramePage:
 
     def _reset(self):
         self.session.reset()
-        for _slider, _entry, note in self.knob_widgets.values():
-            note.text = ""
+        for entry in self.entries.values():
+            entry.report(True)
+        self.hand_note.text = ""
         self.refresh()
         if not self.session.current_views.exact:
             self.doc.add_timeout_callback(self._refine, 5)
@@ -302,18 +300,16 @@ class FramePage:
         if self.frequencies.text != text:
             self.frequencies.text = text
         values = {**self.session.knobs(), "point_cm": v.point_cm}
-        for name, (slider, entry, _note) in self.knob_widgets.items():
-            value = values.get(name)
-            if value is None:
-                continue
-            if slider is not None:
-                if value < slider.start or value > slider.end:
-                    slider.start, slider.end = min(slider.start, value), max(slider.end, value)
-                if slider.value != value:
-                    slider.value = value
-            text = value if isinstance(value, str) else (_entry_text(name, value) if slider is not None else f"{value:g}")
-            if entry.value != text:
-                entry.value = text
+        for name, slider in self.sliders.items():
+            value = values[name]
+            if value < slider.start or value > slider.end:
+                slider.start, slider.end = min(slider.start, value), max(slider.end, value)
+            if slider.value != value:
+                slider.value = value
+        for name, entry in self.entries.items():
+            entry.show(_entry_text(name, values[name]) if name in self.sliders else f"{values[name]:g}")
+        if self.hand.value != values["hand"]:
+            self.hand.value = values["hand"]
         self._updates += 1
         self.sweet_text.text = self._spot_text(v)  # last: its change means the whole update has arrived
 

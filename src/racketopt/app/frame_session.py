@@ -29,6 +29,7 @@ from ..analysis.frame_outputs import frame_spec
 from ..analysis.frame_study import frame_impact, frame_of, live_sweep, strung_face
 from ..config import Config, from_dict, load
 from ..config.frame_section import HANDS
+from ..config.unit_slips import TENSION_RANGE_LB
 from ..errors import ConfigError, ParameterError
 from ..model.frame.model import crossings
 from ..units import KG_PER_LB
@@ -46,8 +47,9 @@ FRAME_KNOBS = {
     "ra": ("racket.spec.ra", "RA stiffness rating [-]"),
     "frequency_hz": ("racket.spec.frequency_hz", "frame frequency [Hz]"),
 }
-#: Slider ranges of the numeric knobs (typed values beyond them are taken when the config takes them).
-FRAME_RANGES = {"tension_lb": (30.0, 75.0), "v0": (5.0, 50.0)}
+#: Slider ranges of the numeric knobs (typed values beyond them are taken when the config takes them); the
+#: tension's is the config's stringing range.
+FRAME_RANGES = {"tension_lb": TENSION_RANGE_LB, "v0": (5.0, 50.0)}
 #: Points along the frame of the mode-shape view (5 mm apart on a 68.6 cm frame: the nodes marked on it
 #: to 0.02 mm, :func:`racketopt.model.frame.model.crossings`).
 SHAPE_POINTS = 138

@@ -23,15 +23,21 @@ from ..config.racket import DETERMINED
 from ..config.caveats import tag
 from ..config.spec import CONTACTS, FORMULATIONS
 from ..units import bench_value
-from ..config.customise import LEAD_PREFIX, TENSION, lead_positions
+from ..config.customise import LEAD_PREFIX, TENSION, is_customisation, lead_positions
+from ..config.unit_slips import TENSION_RANGE_LB
 from .sources import SHOCK_TAB, SPECTRUM_TAB, SPOT_TAB, shock_tab, spectrum_tab, spot_tab
-from .session import LEAD_RANGE_G, RANGES, TENSION_RANGE_LB, ExplorerSession, Views, parameter_label
+from .session import LEAD_RANGE_G, RANGES, ExplorerSession, Views, parameter_label
 
 #: Spec-sheet knobs of a racket given by its spec sheet: (key under racket.spec, label).
 SPEC_KNOBS = (("mass_g", "mass [g]"), ("balance_cm", "balance [cm from the butt]"),
               ("swingweight_kgcm2", "swingweight [kg cm²]"), ("ra", "RA stiffness rating [-]"),
               ("frequency_hz", "frame frequency [Hz]"))
 CURRENT, BASELINE = "#1f77b4", "#999999"
+#: The style of a message beside its box.
+NOTE = {"color": "#b00020", "font-size": "90%"}
+#: The title of a slider's typed entry: a blank line while its value is applied (the box then lines up
+#: with the slider's bar), this while it is not.
+KNOB_ENTRY_TITLE, KNOB_NOT_APPLIED = "\u00a0", "not applied"
 TD = " style='border-bottom:1px solid #ddd;padding:2px 10px;text-align:left'"
 #: Margin around the data of a steady axis range, and the least share of the range the data may
 #: fill before the range shrinks to it [-] (see :func:`steady_range`).
@@ -86,6 +92,70 @@ def _numbers_html(rows, notes=None) -> str:
             + "</table>" + (f"<ul style='font-size:85%;color:#b00;margin:4px 0'>{texts}</ul>" if texts else ""))
 
 
+class Entry:
+    """A typed entry with its one-line message beside it: every typed box of the explorer's pages.
+
+    A value the session refuses stays in the box, whose title then says it is not applied, and its
+    message stands right under the box (issue 22, item 13); a value taken clears both. While a value
+    is refused, the page's own updates leave the box alone (its text is the user's to correct).
+
+    Parameters
+    ----------
+    key : str
+        The knob it sets: the box is named ``entry_<key>`` (``spec_<key>`` on a spec sheet) with the CSS
+        class ``entry-<css>`` (``spec-<css>``), its message ``note-<css>`` (``note-spec-<css>``), where
+        ``css`` is the key with dots as dashes.
+    value : str
+        The box's first text.
+    on_value : callable
+        Called with the box's new text.
+    title, refused : str
+        The box's title while its value is applied and while it is not.
+    width : int
+        The box's width [px].
+    spec : bool
+        Whether it is a spec-sheet box (its names).
+    """
+
+    def __init__(self, key: str, value: str, on_value, *, title: str, refused: str, width: int,
+                 spec: bool = False):
+        kind, css = ("spec" if spec else "entry"), key.replace(".", "-")
+        self.title, self.refused = title, refused
+        self.box = TextInput(title=title, value=value, width=width, name=f"{kind}_{key}", css_classes=[f"{kind}-{css}"])
+        self.note = Div(text="", name=f"note_{kind}_{key}", styles=NOTE, width=330, height=None if spec else 18,
+                        css_classes=[f"note-spec-{css}" if spec else f"note-{css}"])
+        self.box.on_change("value", lambda _a, _o, new: on_value(new))
+
+    @property
+    def not_applied(self) -> bool:
+        """Whether the box holds a value the session refused."""
+        return self.box.title == self.refused
+
+    def report(self, ok: bool, message: str = "") -> None:
+        """Show whether the box's value was taken: its title and, when it was not, its message."""
+        title, text = (self.title, "") if ok else (self.refused, f"<span class='msg'>{html.escape(message)}</span>")
+        if self.box.title != title:        # only what changed goes to the browser
+            self.box.title = title
+        if self.note.text != text:
+            self.note.text = text
+
+    def show(self, text: str) -> None:
+        """Put the session's value in the box, unless it holds a refused value."""
+        if not self.not_applied and self.box.value != text:
+            self.box.value = text
+
+
+def knob_entry(key: str, value: str, on_value) -> Entry:
+    """The typed entry beside a slider."""
+    return Entry(key, value, on_value, title=KNOB_ENTRY_TITLE, refused=KNOB_NOT_APPLIED, width=110)
+
+
+def spec_entry(key: str, label: str, value: str, on_value) -> Entry:
+    """A spec-sheet box: its label as its title, and while refused, that the views show the last good sheet."""
+    return Entry(key, value, on_value, title=label, refused=f"{label} (not applied: the views show the last good sheet)",
+                 width=200, spec=True)
+
+
 class ExplorerPage:
     """The widgets, figures and callbacks of one browser session."""
 
@@ -109,9 +179,10 @@ class ExplorerPage:
                            width=640, height=470,
                            disable_math=True)
         self.message = Div(text="", name="message", styles={"color": "#b00020"})
-        self.knob_widgets: dict[str, tuple[Slider, TextInput, Div]] = {}
-        #: Spec-sheet entries: key -> (entry, its message beside it, its label).
-        self.spec_widgets: dict[str, tuple[TextInput, Div, str]] = {}
+        #: Knob name -> its slider.
+        self.sliders: dict[str, Slider] = {}
+        #: Every typed entry: a knob's name or a spec-sheet key (``racket.spec.mass_g``) -> its entry.
+        self.entries: dict[str, Entry] = {}
         self._pending: dict[str, object] = {}
         self._scheduled = False
         self._refreshing = False
@@ -153,14 +224,10 @@ class ExplorerPage:
         slider = Slider(start=lo, end=hi, value=value, step=step, title=label or parameter_label(name),
                         format="0[.]0" if custom else "0[.]0000", width=330, name=f"slider_{name}",
                         css_classes=[f"knob-{name.replace('.', '-')}"])
-        css = name.replace(".", "-")
-        entry = TextInput(value=f"{value:.6g}", width=110, name=f"entry_{name}", css_classes=[f"entry-{css}"])
-        note = Div(text="", name=f"note_{name}", styles={"color": "#b00020", "font-size": "90%"}, width=330,
-                   height=18, css_classes=[f"note-{css}"])
         slider.on_change("value_throttled", lambda _a, _o, new, n=name: self._set(n, new))
-        entry.on_change("value", lambda _a, _o, new, n=name: self._set(n, new))
-        self.knob_widgets[name] = (slider, entry, note)
-        return column(row(slider, entry), note)
+        entry = knob_entry(name, f"{value:.6g}", lambda new, n=name: self._set(n, new))
+        self.sliders[name], self.entries[name] = slider, entry
+        return column(row(slider, entry.box), entry.note)
 
     def _layout(self):
         cfg = self.session.current
@@ -168,8 +235,8 @@ class ExplorerPage:
         formulation = Select(title="formulation", value=cfg.spec.formulation, options=list(FORMULATIONS),
                              name="formulation")
         contact = Select(title="contact law", value=cfg.spec.contact, options=list(CONTACTS), name="contact")
-        formulation.on_change("value", lambda _a, _o, new: self._apply({"model.formulation": new}, None))
-        contact.on_change("value", lambda _a, _o, new: self._apply({"model.contact": new}, None))
+        formulation.on_change("value", lambda _a, _o, new: self._apply("model.formulation", new))
+        contact.on_change("value", lambda _a, _o, new: self._apply("model.contact", new))
         knobs.append(row(formulation, contact))
         sheet = cfg.racket.spec if cfg.racket else None
         if sheet is not None:
@@ -177,13 +244,10 @@ class ExplorerPage:
             spec_raw = (cfg.raw.get("racket") or {}).get("spec") or {}
             for key, label in SPEC_KNOBS:
                 if key in spec_raw:
-                    entry = TextInput(title=label, value=str(spec_raw[key]), width=200, name=f"spec_{key}",
-                                      css_classes=[f"spec-{key}"])
-                    note = Div(text="", name=f"note_spec_{key}", styles={"color": "#b00020", "font-size": "90%"},
-                               width=330, css_classes=[f"note-spec-{key}"])
-                    entry.on_change("value", lambda _a, _o, new, k=key: self._apply({f"racket.spec.{k}": new}, None))
-                    self.spec_widgets[key] = (entry, note, label)
-                    knobs.append(column(entry, note))     # its message beside it, not at the column's end
+                    dotted = f"racket.spec.{key}"
+                    entry = spec_entry(key, label, str(spec_raw[key]), lambda new, k=dotted: self._set(k, new))
+                    self.entries[dotted] = entry
+                    knobs.append(column(entry.box, entry.note))     # its message beside it, not at the column's end
             knobs.append(Div(text="<h3>Not set by the spec sheet</h3>"))
             knobs += [self._knob(n) for n in PARAM_NAMES if n not in DETERMINED]
         else:
@@ -320,27 +384,21 @@ class ExplorerPage:
         self._scheduled = False
         pending, self._pending = self._pending, {}
         for name, value in pending.items():
-            self._apply(None, name, value)
+            self._apply(name, value)
 
-    def _apply(self, changes: dict | None, name: str | None, value=None):
-        if name is not None and (name.startswith(LEAD_PREFIX) or name == TENSION):
+    def _apply(self, name: str, value):
+        """Give one knob's value to the session: a model parameter, a lead or the tension, or a dotted config
+        key (a spec-sheet value, the formulation); its entry or the page's message line says how it went."""
+        if is_customisation(name):
             ok, message = self.session.set_custom(name, value)
-        elif name is not None:
+        elif name in PARAM_NAMES:
             ok, message = self.session.set_parameter(name, value)
         else:
-            ok, message = self.session.change(changes)
-        spec_key = next(iter(changes))[len("racket.spec."):] if changes and len(changes) == 1 and \
-            next(iter(changes)).startswith("racket.spec.") else None
-        text = "" if ok else f"<span class='msg'>{html.escape(message)}</span>"
-        if spec_key in self.spec_widgets:           # a spec-sheet entry: the message and "not applied" beside it
-            entry, note, label = self.spec_widgets[spec_key]
-            entry.title = label if ok else f"{label} (not applied: the views show the last good sheet)"
-            note.text = text
+            ok, message = self.session.change({name: value})
+        if name in self.entries:
+            self.entries[name].report(ok, message)
         else:
-            note = self.knob_widgets[name][2] if name in self.knob_widgets else self.message
-            note.text = text
-            if name is None:
-                self.message.text = text
+            self.message.text = "" if ok else f"<span class='msg'>{html.escape(message)}</span>"
         if ok:
             self.refresh()
 
@@ -366,6 +424,9 @@ class ExplorerPage:
 
     def _reset(self):
         self.session.reset()
+        for entry in self.entries.values():
+            entry.report(True)
+        self.message.text = ""
         self.refresh()
 
     def refresh(self):
@@ -392,14 +453,15 @@ class ExplorerPage:
         self._stale = {tab for tab in range(len(self.tab_sources)) if tab != active}
         self.numbers.text = _numbers_html(self.session.number_rows(), self.session.number_caveats())
         knobs = {**self.session.knobs(), **self.session.customisation_knobs()}
-        for name, (slider, entry, _note) in self.knob_widgets.items():
-            value, text = knobs[name], f"{knobs[name]:.6g}"
+        for name, slider in self.sliders.items():
+            value = knobs[name]
             if value < slider.start or value > slider.end:  # only what changed goes to the browser
                 slider.start, slider.end = min(slider.start, value), max(slider.end, value)
             if slider.value != value:
                 slider.value = value
-            if entry.value != text:
-                entry.value = text
+        sheet = (self.session.current.raw.get("racket") or {}).get("spec") or {}
+        for name, entry in self.entries.items():  # a knob's value, or a spec-sheet key's as the config gives it
+            entry.show(f"{knobs[name]:.6g}" if name in knobs else str(sheet.get(name.rsplit(".", 1)[-1], "")))
         # last: the browser applies the changes in order, so a new sweet-spot line means every
         # view of this update has arrived (the benchmark and the browser tests wait for it)
         self._updates += 1

@@ -27,11 +27,13 @@ from ..analysis.spectra import spectrum
 from ..analysis.sweetspots import three_sweet_spots
 from ..config import Config, from_dict, load, loads
 from ..config.caveats import caveats
-from ..config.customise import LEAD_PREFIX, TENSION, lead_positions, params_of_design, variable_baseline
+from ..config.customise import (LEAD_PREFIX, MAX_LEAD_G, TENSION, lead_positions, params_of_design,
+                                variable_baseline)
 from ..config.derived import config_text, derived_config
 from ..config.params import PARAM_NAMES
 from ..config.racket import default_geometry, mass_properties
 from ..config.settings import SimSettings
+from ..config.unit_slips import TENSION_RANGE_LB
 from ..config.yamltree import Tree, number
 from ..errors import BadInput, ConfigError, IntegrationError, ParameterError, printable
 from ..io.files import NAME_MAX, write_text
@@ -50,9 +52,9 @@ RANGES: dict[str, tuple[float, float]] = {
     "m1": (0.02, 0.1), "m2": (0.03, 0.5), "m3": (0.03, 0.6), "I": (0.001, 0.08), "k1": (5e3, 2.5e5),
     "k2": (2e4, 1.5e6), "k3": (5e3, 5e5), "c": (0.0, 100.0), "l1": (0.08, 0.3), "l2": (0.08, 0.3),
     "v0": (5.0, 60.0)}
-#: Slider ranges of the customisation knobs: lead per position [g] and the string tension [lb].
+#: Slider range of a lead knob [g] (typed values up to the config's most lead at one position are taken;
+#: the tension's slider spans the config's stringing range, :data:`racketopt.config.unit_slips.TENSION_RANGE_LB`).
 LEAD_RANGE_G = (0.0, 20.0)
-TENSION_RANGE_LB = (30.0, 75.0)
 #: What a saved config may be called.
 SAVE_SUFFIXES = (".yaml", ".yml")
 #: What a design's computation may raise besides a bad config: the values are beyond what the model
@@ -213,7 +215,7 @@ class ExplorerSession:
             value = knob_number(name, value)
         except ConfigError as exc:
             return None, exc.message if not exc.key else f"{exc.key}: {exc.message}"
-        lo, hi = (10.0, 100.0) if name == TENSION else (0.0, 100.0)
+        lo, hi = TENSION_RANGE_LB if name == TENSION else (0.0, MAX_LEAD_G)  # the config's own ranges
         if not lo <= value <= hi:
             unit = "lb" if name == TENSION else "g"
             return None, f"{name}: must be {lo:g} to {hi:g} {unit} (got {value:g})"
