@@ -83,6 +83,14 @@ def test_bad_arguments(tmp_path, capsys, argv, words):
     assert words in err
 
 
+@pytest.mark.parametrize("argv", [["--mean-cm", "150"], ["--uniform-cm", "50", "250"], ["--sd-cm", "300"]])
+def test_a_position_beyond_any_frame_names_the_limit(tmp_path, capsys, argv):
+    """Issue 22, item 9: the limit is the longest frame racketopt takes (racket.length_cm: 30 to 120 cm), not
+    'the size limit of racketopt'."""
+    err = refused(["compare", FRAME, *argv], capsys, tmp_path / "out")
+    assert argv[0] in err and "the longest frame racketopt takes, 120 cm" in err and "size limit" not in err
+
+
 def test_an_output_folder_that_is_a_file(tmp_path, capsys):
     target = tmp_path / "file"
     target.write_text("x")

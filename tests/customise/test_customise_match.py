@@ -325,6 +325,33 @@ def test_bad_target_arguments_exit_2_and_write_nothing(tmp_path, capsys, args, w
     assert not out.exists()
 
 
+@pytest.mark.parametrize("args, hint, unit, given", [
+    (["--target-balance-cm", "330"], "mm? give cm", "cm", 330 / 10),        # 1 cm = 10 mm
+    (["--target-mass-g", "0.318"], "kg? give g", "g", 0.318 * 1000),         # 1 kg = 1000 g
+    (["--target-sw", "32000"], "kg mm²? give kg cm²", "kg cm²", 32000 / 100),  # 1 cm² = 100 mm²
+])
+def test_a_target_in_the_wrong_unit_is_refused_with_a_hint_before_any_solve(tmp_path, capsys, args, hint, unit,
+                                                                             given):
+    """Issue 22, item 9: --target-balance-cm 330 was called infeasible and a recipe was written."""
+    out = tmp_path / "m"
+    assert main(["match", *args, str(PRO_STAFF), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and err.startswith(f"racketopt: error: {args[0]}: ")
+    assert hint in err and float(err.split(" is ")[-1].split(f" {unit}")[0]) == pytest.approx(given)
+    assert not out.exists()
+
+
+def test_a_target_balance_off_the_frame_names_the_frame_and_offers_no_wrong_hint(tmp_path, capsys):
+    """75 mm would be 7.5 cm, no racket's balance (40 points of the middle of a 68.58 cm frame: 21.6 to 47.0 cm)."""
+    length_cm = load(PRO_STAFF).racket.geometry.length * 100
+    assert 75 > length_cm and not length_cm / 2 - 12.7 <= 7.5 <= length_cm / 2 + 12.7
+    out = tmp_path / "m"
+    assert main(["match", "--target-balance-cm", "75", str(PRO_STAFF), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert f"the frame's length, {length_cm:g} cm" in err and str(PRO_STAFF) in err
+    assert "give cm" not in err and not out.exists()
+
+
 def test_an_unreachable_target_says_why_and_what_is_reachable(tmp_path, capsys):
     """Issue 22, item 6: SW 330 at 33.0 ± 0.02 cm on a 305 g / 32.5 cm / SW 318 frame. The most balance
     at SW 330 by the closed forms: lead d at x alone gives SW 330 with d = 12 000 / (x - 10)^2 and the

@@ -6,12 +6,14 @@ numbers asked for with ``--target-*`` (docs/customise.md).
 
 from __future__ import annotations
 
-from ..errors import EXIT_OK, BadInput
+from ..errors import EXIT_OK, BadInput, ConfigError
 from ..io.lock import run_lock
 
 #: The range of a match's tolerances (mass [g], balance [cm], swingweight [kg cm^2]) and the least recipe
 #: resolution [g]: below 0.001 no bench measures, and the match's scaled misses would overflow.
 MATCH_TOLERANCE = (1e-3, 1e3)
+#: The number each ``--target-*`` option asks for: mass [g], balance [cm from the butt], swingweight [kg cm^2].
+TARGET_FLAGS = {"mass_g": "--target-mass-g", "balance_cm": "--target-balance-cm", "swingweight_kgcm2": "--target-sw"}
 
 
 def setup_match(p):
@@ -38,12 +40,34 @@ def setup_match(p):
 
 def _match_targets(args) -> dict:
     """The numbers ``--target-*`` ask for (mass_g [g], balance_cm [cm], swingweight_kgcm2), checked."""
-    asked = {"mass_g": ("--target-mass-g", args.target_mass_g), "balance_cm": ("--target-balance-cm",
-             args.target_balance_cm), "swingweight_kgcm2": ("--target-sw", args.target_sw)}
+    asked = {k: (flag, getattr(args, flag[2:].replace("-", "_"))) for k, flag in TARGET_FLAGS.items()}
     for flag, value in asked.values():
         if value is not None and (not value > 0 or value == float("inf")):
             raise BadInput(f"{flag}: must be a positive number (got {value})")
     return {k: value for k, (_flag, value) in asked.items() if value is not None}
+
+
+def _check_targets(targets: dict, target) -> None:
+    """Each ``--target-*`` number within a racket's range (a balance on TARGET's frame), before any work.
+
+    A unit slip gets the hint a config's spec sheet gets (``--target-balance-cm 330``: mm? give cm: 330 mm
+    is 33 cm), by :func:`racketopt.config.yamltree.bench_number`.
+
+    Parameters
+    ----------
+    targets : dict
+        ``mass_g`` [g], ``balance_cm`` [cm from the butt] and ``swingweight_kgcm2`` [kg cm^2], as asked.
+    target : Config
+        The racket that gets the lead (its frame's length bounds the balance).
+    """
+    from ..config.yamltree import Tree, bench_number
+
+    length_cm = target.racket.geometry.length * 100
+    for name, value in targets.items():
+        try:
+            bench_number(Tree({}, {}, "match"), name, value, length_cm, f"racket.length_cm of {target.source}")
+        except ConfigError as exc:
+            raise BadInput(f"{TARGET_FLAGS[name]}: {exc.message}") from None
 
 
 def run_match(args, load, out_dir, failed, files) -> int:
@@ -72,6 +96,7 @@ def run_match(args, load, out_dir, failed, files) -> int:
     for cfg, which in checked:
         if cfg.racket is None:
             raise BadInput(f"{cfg.source}: racket: {which} needs a racket section (its frame: where lead sits)")
+    _check_targets(targets, target)
     positions = [n.strip() for n in args.positions.split(",") if n.strip()]
     from ..config.customise_section import MAX_LEAD_G
 

@@ -23,7 +23,7 @@ from .params import Params
 from .racket import Racket
 from .spec_quantities import SPEC_QUANTITIES
 from .unit_slips import TENSION_RANGE_LB
-from .yamltree import Tree, number, section
+from .yamltree import Tree, bench_number, number, section
 
 
 def _pair(tree: Tree, key: str, value: Any, lo: float, hi: float,
@@ -94,6 +94,7 @@ def parse_spec_constraints(tree: Tree, c: dict, racket: Racket | None) -> tuple:
     if racket is None:
         raise tree.error("design.constraints.spec", "needs a racket section (spec-sheet numbers need the frame)")
     s = section(tree, c, "design.constraints.spec", tuple(SPEC_QUANTITIES))
+    length_cm = racket.geometry.length * 100
     out = []
     for name, value in s.items():
         key = f"design.constraints.spec.{name}"
@@ -105,14 +106,14 @@ def parse_spec_constraints(tree: Tree, c: dict, racket: Racket | None) -> tuple:
         if "target" in value:
             if "min" in value or "max" in value:
                 raise tree.error(key, "give a target or bounds, not both")
-            target = number(tree, f"{key}.target", value["target"])
+            target = bench_number(tree, f"{key}.target", value["target"], length_cm)
             tol = number(tree, f"{key}.tolerance", value.get("tolerance", 0.0), non_negative=True)
             out.append((name, target - tol, target + tol))
             continue
         if "tolerance" in value:
             raise tree.error(f"{key}.tolerance", "goes with target")
-        lo = number(tree, f"{key}.min", value["min"]) if "min" in value else None
-        hi = number(tree, f"{key}.max", value["max"]) if "max" in value else None
+        lo = bench_number(tree, f"{key}.min", value["min"], length_cm) if "min" in value else None
+        hi = bench_number(tree, f"{key}.max", value["max"], length_cm) if "max" in value else None
         if lo is not None and hi is not None and not lo <= hi:
             raise tree.error(key, f"min {lo:g} is above max {hi:g}")
         out.append((name, lo, hi))

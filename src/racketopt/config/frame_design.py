@@ -33,7 +33,7 @@ from .customise_section import parse_recipe
 from .design import RecipeSettings
 from .racket import Racket
 from .unit_slips import TENSION_RANGE_LB
-from .yamltree import Tree, number, section
+from .yamltree import Tree, bench_number, number, section
 
 #: Frame design variables: name -> (what it is, unit).
 FRAME_VARIABLES = {
@@ -95,10 +95,12 @@ class FrameDesign:
         return tuple(n for n in self.variables if n.startswith(LEAD_PREFIX))
 
 
-def _pair(tree: Tree, key: str, value: Any, lo=None, hi=None) -> tuple[float, float]:
+def _pair(tree: Tree, key: str, value: Any, lo=None, hi=None, length_cm: float | None = None) -> tuple[float, float]:
+    """``[lower, upper]`` within ``lo`` .. ``hi``; a mass [g], balance [cm] or swingweight [kg cm²] within a racket's
+    range instead (:func:`racketopt.config.yamltree.bench_number`; ``length_cm``: the frame's length [cm])."""
     if not isinstance(value, (list, tuple)) or len(value) != 2:
         raise tree.error(key, "give [lower, upper]")
-    a, b = (number(tree, f"{key}[{i}]", v, minimum=lo, maximum=hi) for i, v in enumerate(value))
+    a, b = (bench_number(tree, f"{key}[{i}]", v, length_cm, minimum=lo, maximum=hi) for i, v in enumerate(value))
     if not a < b:
         raise tree.error(key, f"lower must be below upper (got [{a:g}, {b:g}])")
     return float(a), float(b)
@@ -145,7 +147,7 @@ def parse_frame_design(tree: Tree, racket: Racket) -> FrameDesign | None:
         else:
             variables[k] = _pair(tree, f"design.variables.{k}", val, *limits.get(k, (0.1, 10.0)))
     c = section(tree, d, "design.constraints", tuple(FRAME_CONSTRAINTS))
-    constraints = {k: _pair(tree, f"design.constraints.{k}", val, 0.0, 1e4) for k, val in c.items()}
+    constraints = {k: _pair(tree, f"design.constraints.{k}", val, 0.0, 1e4, length_cm) for k, val in c.items()}
     if "lead_total_g" in constraints and not lead_at:
         raise tree.error("design.constraints.lead_total_g", "needs lead among the design variables "
                          "(design.variables.lead_g)")

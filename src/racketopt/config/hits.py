@@ -38,8 +38,10 @@ from .yamltree import Tree, choice, load_tree, number, read_text, safe_name, sec
 
 #: Origins of the positions: the tip, or each racket's face centre.
 ORIGINS = ("tip", "face_centre")
-#: Largest |position| and spread along the frame [cm].
+#: Largest |position| and spread along the frame [cm]: the longest frame racketopt takes (racket.length_cm),
+#: and what that limit is, for the error.
 MAX_CM = 120.0
+CM_LIMIT = f"the longest frame racketopt takes, {MAX_CM:g} cm (racket.length_cm)"
 #: Largest ball speed [m/s] and most listed speeds.
 MAX_SPEED = 100.0
 MAX_SPEEDS = 50
@@ -177,15 +179,16 @@ def _along(tree: Tree, h: dict) -> AlongFace:
         value = a["uniform"]
         if not isinstance(value, list) or len(value) != 2:
             raise tree.error(f"{key}.uniform", "give two numbers [a, b] in cm")
-        lo, hi = (number(tree, f"{key}.uniform[{i}]", v, minimum=-MAX_CM, maximum=MAX_CM) for i, v in enumerate(value))
+        lo, hi = (number(tree, f"{key}.uniform[{i}]", v, minimum=-MAX_CM, maximum=MAX_CM, limit=CM_LIMIT)
+                  for i, v in enumerate(value))
         if not lo < hi:
             raise tree.error(f"{key}.uniform", f"the range must run from low to high (got [{lo}, {hi}])")
         return AlongFace("uniform", relative_to, range_cm=(float(lo), float(hi)))
     for k in ("mean", "sd"):
         if k not in a:
             raise tree.error(key, f"needs {k} (a normal) or uniform: [a, b]")
-    mean = number(tree, f"{key}.mean", a["mean"], minimum=-MAX_CM, maximum=MAX_CM)
-    sd = number(tree, f"{key}.sd", a["sd"], positive=True, maximum=MAX_CM)
+    mean = number(tree, f"{key}.mean", a["mean"], minimum=-MAX_CM, maximum=MAX_CM, limit=CM_LIMIT)
+    sd = number(tree, f"{key}.sd", a["sd"], positive=True, maximum=MAX_CM, limit=CM_LIMIT)
     return AlongFace("normal", relative_to, float(mean), float(sd))
 
 
@@ -242,7 +245,7 @@ def parse_hits(tree: Tree, name: str | None = None) -> HitDistribution:
         c = section(tree, h, "hits.across_cm", ("sd",))
         if "sd" not in c:
             raise tree.error("hits.across_cm", "needs sd [cm]")
-        across = float(number(tree, "hits.across_cm.sd", c["sd"], positive=True, maximum=MAX_CM))
+        across = float(number(tree, "hits.across_cm.sd", c["sd"], positive=True, maximum=MAX_CM, limit=CM_LIMIT))
     speed = _speed(tree, h)
     description = tree.data.get("description", "")
     if not isinstance(description, str):

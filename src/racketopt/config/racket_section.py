@@ -17,8 +17,8 @@ from .params import Params
 from .racket import (BALL_STIFFNESS, DETERMINED, IN, POINT, TIP_ENDS, Racket, SpecSheet, check_geometry,
                      default_geometry, frequency_from_ra, params_from_spec)
 from .spec import ModelSpec
-from .unit_slips import TENSION_RANGE_LB, slip_hint
-from .yamltree import Tree, choice, number, section
+from .unit_slips import RACKET_SWINGWEIGHTS, slip_hint
+from .yamltree import Tree, bench_number, choice, number, section
 
 RACKET_KEYS = ("length_cm", "tip_end", "g_from_butt_cm", "grip_from_butt_cm", "hand_from_butt_cm", "head_size_in2",
                "pattern", "string_tension_lb", "ball_stiffness", "spec", "source", "lead_positions_cm", "lead_g")
@@ -98,17 +98,14 @@ def _spec_sheet(tree: Tree, r: dict, length: float, tension: float | None, head:
         raise tree.error("racket.spec", "give either frequency_hz (first free frame frequency) or ra")
     if tension is None:
         raise tree.error("racket.string_tension_lb", "a spec sheet needs the string tension (it sets k1)")
-    mass = number(tree, "racket.spec.mass_g", s["mass_g"], minimum=100, maximum=1000,
-                  limit="the range of rackets racketopt takes, 100 to 1000 g")
+    mass = bench_number(tree, "racket.spec.mass_g", s["mass_g"])
     if "balance_cm" in s:
-        balance = number(tree, "racket.spec.balance_cm", s["balance_cm"], positive=True, maximum=length * 100,
-                         limit=f"the frame's length, {length * 100:g} cm (racket.length_cm)")
+        balance = bench_number(tree, "racket.spec.balance_cm", s["balance_cm"], length * 100)
     else:
         points = number(tree, "racket.spec.points_head_light", s["points_head_light"], minimum=-40, maximum=40,
                         limit="40 points (12.7 cm) either side of the frame's middle")
         balance = (length / 2 - points * POINT) * 100
-    sw = number(tree, "racket.spec.swingweight_kgcm2", s["swingweight_kgcm2"], positive=True, maximum=1000,
-                limit="the most racketopt takes, 1000 kg cm² (rackets: 250-400)")
+    sw = bench_number(tree, "racket.spec.swingweight_kgcm2", s["swingweight_kgcm2"])
     ra = None
     if "frequency_hz" in s:
         frequency = number(tree, "racket.spec.frequency_hz", s["frequency_hz"], minimum=20, maximum=1000,
@@ -140,8 +137,7 @@ def parse_racket(tree: Tree, spec: ModelSpec, params: Params, given: set[str]) -
     tip_end = choice(tree, "racket.tip_end", r["tip_end"], TIP_ENDS) if "tip_end" in r else None
     head = number(tree, "racket.head_size_in2", r.get("head_size_in2", 100.0), minimum=50, maximum=200)
     pattern = _pattern(tree, r.get("pattern", "16x19"))
-    tension = number(tree, "racket.string_tension_lb", r["string_tension_lb"], minimum=TENSION_RANGE_LB[0],
-                     maximum=TENSION_RANGE_LB[1], limit="stringing tensions, 30 to 90 lb") \
+    tension = bench_number(tree, "racket.string_tension_lb", r["string_tension_lb"]) \
         if "string_tension_lb" in r else None
     ball = number(tree, "racket.ball_stiffness", r.get("ball_stiffness", BALL_STIFFNESS), positive=True,
                   maximum=1e9)
@@ -166,8 +162,8 @@ def parse_racket(tree: Tree, spec: ModelSpec, params: Params, given: set[str]) -
         try:
             params = params_from_spec(sheet, params, geometry, ball)
         except ParameterError as exc:  # an impossible sheet; a swingweight in kg m^2 gets the unit's hint
-            hint = slip_hint(exc.name, getattr(sheet, exc.name, 0.0), 250.0, 400.0) if exc.name == "swingweight_kgcm2" \
-                else ""
+            hint = slip_hint(exc.name, getattr(sheet, exc.name, 0.0), *RACKET_SWINGWEIGHTS) \
+                if exc.name == "swingweight_kgcm2" else ""
             raise tree.error(f"racket.spec.{exc.name}", str(exc).partition(": ")[2] + hint) from None
     positions = _lead_positions(tree, r, length)
     racket = Racket(geometry, head, pattern[0], pattern[1], tension, sheet, ball, source, positions)

@@ -17,7 +17,7 @@ from typing import Any
 import yaml
 
 from ..errors import ConfigError, shown
-from .unit_slips import slip_hint
+from .unit_slips import BENCH_QUANTITIES, bench_range, quantity_of, slip_hint
 from .limits import MAX_INPUT_BYTES, MAX_NAME_BYTES, MAX_YAML_DEPTH, MAX_YAML_NODES
 
 class Tree:
@@ -149,7 +149,8 @@ def load_tree(text: str, source: str) -> Tree:
 
 
 def number(tree: Tree, key: str, value: Any, *, positive=False, non_negative=False,
-           integer=False, minimum=None, maximum=None, limit: str | None = None) -> float:
+           integer=False, minimum=None, maximum=None, limit: str | None = None,
+           hint_range: tuple[float, float] | None = None) -> float:
     """A checked number of an input: finite, and as asked positive, whole, within limits.
 
     Parameters
@@ -169,6 +170,8 @@ def number(tree: Tree, key: str, value: Any, *, positive=False, non_negative=Fal
         What the range is (``"the frame's length, racket.length_cm"``), named in the error
         instead of the size limit. A bench key given in the wrong unit (``balance_cm: 330``)
         also gets a hint (:func:`racketopt.config.unit_slips.slip_hint`).
+    hint_range : tuple of float, optional
+        Where the value in the other unit must land for that hint (default: the allowed range).
 
     Returns
     -------
@@ -197,7 +200,7 @@ def number(tree: Tree, key: str, value: Any, *, positive=False, non_negative=Fal
     out_of_range = ((minimum is not None and value < minimum) or (maximum is not None and value > maximum)
                     or (positive and not value > 0))
     floor = minimum if minimum is not None else (0 if positive or non_negative else None)
-    hint = slip_hint(key, value, floor, maximum) if out_of_range else ""
+    hint = slip_hint(key, value, *(hint_range or (floor, maximum))) if out_of_range else ""
     if positive and not value > 0:
         raise tree.error(key, f"must be positive (got {value}){hint}")
     if minimum is not None and value < minimum:
@@ -206,6 +209,39 @@ def number(tree: Tree, key: str, value: Any, *, positive=False, non_negative=Fal
         raise tree.error(key, f"must be at most {maximum:,} (got {value:,}): "
                          + (limit or "the size limit of racketopt (see the README, Limits)") + hint)
     return value
+
+
+def bench_number(tree: Tree, key: str, value: Any, length_cm: float | None = None,
+                 length_key: str = "racket.length_cm", **plain) -> float:
+    """A checked bench number: mass [g], balance [cm from the butt], swingweight [kg cm²] or tension [lb].
+
+    The range is :func:`racketopt.config.unit_slips.bench_range`'s for the quantity the key names
+    (:func:`racketopt.config.unit_slips.quantity_of`: ``racket.spec.balance_cm``,
+    ``design.constraints.balance_cm[0]``, ``design.constraints.spec.mass_g.target``), and the error
+    says what it is; a value in the wrong unit gets a hint only when the converted value is a
+    racket's. A key that names no bench quantity is checked by :func:`number` with ``plain``.
+
+    Parameters
+    ----------
+    tree : Tree
+        Where the value came from.
+    key : str
+        Its dotted key.
+    value : object
+        The value.
+    length_cm : float, optional
+        The frame's length [cm] (a balance must lie on it).
+    length_key : str
+        Where that length comes from, for the error.
+    **plain
+        :func:`number`'s checks for a key that names no bench quantity.
+    """
+    name = quantity_of(key)
+    if name not in BENCH_QUANTITIES:
+        return number(tree, key, value, **plain)
+    b = bench_range(name, length_cm, length_key)
+    return number(tree, key, value, positive=b.positive, minimum=b.minimum, maximum=b.maximum, limit=b.limit,
+                  hint_range=b.plausible)
 
 
 #: Characters a name may not hold: it becomes a folder name.
