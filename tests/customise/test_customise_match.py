@@ -382,3 +382,68 @@ def test_an_unreachable_target_says_why_and_what_is_reachable(tmp_path, capsys):
     assert limit["side"] == "most" and limit["reachable"] == pytest.approx(best, abs=2e-4)
     assert "binds" in " ".join(data["unreachable"]["reasons"]) and "Why it cannot be reached" in \
         (out / "recipe.md").read_text()
+
+
+UNREACHABLE = """name: unreach
+model: {kind: lumped, formulation: paper, contact: linear}
+racket:
+  head_size_in2: 100
+  pattern: 16x19
+  spec: {mass_g: 305, balance_cm: 32.5, swingweight_kgcm2: 318, ra: 71}
+  string_tension_lb: 55
+simulation: {window: 0.005, rtol: 1.0e-8, atol: 1.0e-10}
+design:
+  variables:
+    lead_g: {3_9_oclock: [0, 20]}
+%s  objective: {name: min_peak, p: 0.05}
+  constraints:
+    spec:
+      balance_cm: {target: 33.0, tolerance: 0.02}
+      swingweight_kgcm2: {target: 330, tolerance: 1}
+  solver: {starts: 1, samples: 120}
+"""
+
+
+def test_a_solve_s_unreachable_targets_are_explained_by_the_parallel_axis_theorem():
+    """Issue 22, item 6: a solve whose lead cannot reach SW 330 at 33.0 cm said only Infeasible_Problem_Detected.
+
+    With one place x = 51.2 cm from the butt (3 and 9 o'clock) the reach is a closed form: holding SW at 330 needs
+    m = (330 - 318) / (x - 10 cm)^2 of lead, and the balance is then (M b + m x) / (M + m)."""
+    from racketopt.config import loads as load_text
+    from racketopt.customise.match import explain_design
+
+    cfg = load_text(UNREACHABLE % "", "unreach.yaml")
+    x = standard_positions(cfg.racket)["3_9_oclock"].from_butt * 100
+    m = (330 - 318) / ((x - 10.0) ** 2 / 1000)  # g: kg cm^2 per g at x is (x - 10)^2 / 1000
+    most_balance = (305 * 32.5 + m * x) / (305 + m)
+    assert most_balance < 33.0 - 0.02  # so the request is out of reach
+    found = explain_design(cfg)
+    limit = next(lim for lim in found["limits"] if lim["number"] == "balance_cm" and lim["held"])
+    assert limit["side"] == "most" and limit["reachable"] == pytest.approx(most_balance, abs=2e-3)
+    assert limit["lead_g"]["split between 3 and 9 o'clock"] == pytest.approx(m, abs=0.02)
+    assert found["asked"]["balance_cm"] == {"target": 33.0, "tolerance": pytest.approx(0.02)}
+    assert any(r.startswith("the most balance at swingweight 330.0 kg cm^2 is ") for r in found["reasons"])
+
+
+def test_a_design_that_moves_more_than_lead_is_not_explained_by_the_lead():
+    """With k3 free too the reach is not the lead's alone: no explanation rather than a wrong one."""
+    from racketopt.config import loads as load_text
+    from racketopt.customise.match import explain_design
+
+    assert explain_design(load_text(UNREACHABLE % "    k3: [3.0e+4, 1.2e+5]\n", "u.yaml")) is None
+    assert explain_design(load_text(UNREACHABLE % "", "u.yaml")) is not None
+
+
+def test_a_failed_solve_says_why_its_targets_are_out_of_reach(tmp_path, capsys):
+    """The terminal's last line and result.json lead with the reason in bench terms, not IPOPT's status."""
+    path = tmp_path / "unreach.yaml"
+    path.write_text(UNREACHABLE % "")
+    code = main(["solve", str(path), "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 3
+    assert err.startswith("racketopt: failed: solve failed: no lead reaches the spec-sheet targets: the most balance")
+    data = json.loads((tmp_path / "out" / "result.json").read_text())
+    assert data["status"] == "failed" and data["unreachable"]["reasons"]
+    assert data["message"].startswith("no lead reaches the spec-sheet targets")
+    assert "## " in (tmp_path / "out" / "recipe.md").read_text() and "the most balance" in \
+        (tmp_path / "out" / "recipe.md").read_text()

@@ -276,7 +276,9 @@ def cmd_solve(args) -> int:
         check_reportable(cfg)
     out = _out_dir(args, cfg.name, files=FILES["solve"] + (FILES["report"] if args.report else ()))
     with run_lock(out):
-        result = solve_and_write(cfg, out)
+        from ..customise.match import explain_design
+
+        result = solve_and_write(cfg, out, explain=explain_design)
         if args.report:
             from ..report import write_report
 

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..config.customise import LEAD_PREFIX, customised, lead_positions, params_of_design, with_configured_lead
+from ..config.customise import LEAD_PREFIX, TENSION, customised, lead_positions, params_of_design, with_configured_lead
 from ..config.params import Params
 from ..config.racket import mass_properties
 from ..config.spec_quantities import spec_quantity
@@ -104,6 +104,44 @@ def rigid_numbers(params: Params, geometry) -> dict:
     props = mass_properties(params, geometry)
     return {"mass_g": props.mass * 1000, "balance_cm": props.balance * 100,
             "swingweight_kgcm2": props.inertia_about(0.10) * 1e4}
+
+
+def explain_design(cfg) -> dict | None:
+    """Why a design problem's lead cannot reach its spec-sheet targets, in bench terms (:func:`explain`).
+
+    For a solve that failed: a design on a racket whose only variables are lead at places
+    (``design.variables.lead_g``, each from 0 to its upper bound [g]) and the string tension
+    (which moves no mass), with targets ``design.constraints.spec`` on mass [g], balance [cm] or
+    swingweight [kg cm^2] given as ``target ± tolerance`` (both bounds). One-sided bounds, lead
+    variables with a lower bound above 0 and designs that also move the masses or stiffnesses
+    are not explained (None): their reach is not the lead's alone.
+
+    Returns
+    -------
+    dict or None
+        ``reasons`` and ``limits`` as :func:`explain` gives them (empty when every target is
+        reachable on its own: the combination or the solve is then what failed), and
+        ``asked`` (the targets and tolerances); None for a design this does not cover.
+    """
+    d = cfg.design
+    if cfg.racket is None or d is None:
+        return None
+    lead = [v for v in d.variables if v.name.startswith(LEAD_PREFIX)]
+    if not lead or any(not v.name.startswith(LEAD_PREFIX) and v.name != TENSION for v in d.variables) or \
+            any(v.lower > 0 for v in lead):
+        return None
+    two_sided = {q: (lo, hi) for q, lo, hi in d.constraints.spec if q in MATCHED and lo is not None and hi is not None}
+    if not two_sided:
+        return None
+    ref = {q: 0.5 * (lo + hi) for q, (lo, hi) in two_sided.items()}
+    tol = {q: 0.5 * (hi - lo) for q, (lo, hi) in two_sided.items()}
+    cfg = with_configured_lead(cfg)
+    known = lead_positions(cfg.racket)
+    names = [v.name[len(LEAD_PREFIX):] for v in lead]
+    base = rigid_numbers(cfg.params, cfg.racket.geometry)
+    found = explain(base, [known[n].from_butt * 100 for n in names], [known[n].label for n in names], ref, tol,
+                    [v.upper for v in lead])
+    return {**found, "asked": {q: {"target": ref[q], "tolerance": tol[q]} for q in ref}}
 
 
 def _solve(target, names, upper, ref, tol, closest: bool):

@@ -41,6 +41,7 @@ def _rows(base, at_cm, key):
 def _solve(base, at_cm, held, max_g, max_places, cost, extra=None):
     """The lead [g] per place minimising ``cost . g`` with the ``held`` numbers at their values, or None."""
     n = at_cm.size
+    max_g = np.broadcast_to(np.asarray(max_g, dtype=float), (n,))  # one bound for all places, or one each
     A, lo, hi = [], [], []
     for key, value in held.items():
         c, c0 = _rows(base, at_cm, key)
@@ -53,14 +54,14 @@ def _solve(base, at_cm, held, max_g, max_places, cost, extra=None):
         A.append(np.r_[row, np.zeros(n)]), lo.append(lower), hi.append(upper)
     for i in range(n):  # g_i <= max_g u_i
         r = np.zeros(2 * n)
-        r[i], r[n + i] = 1.0, -max_g
+        r[i], r[n + i] = 1.0, -max_g[i]
         A.append(r), lo.append(-np.inf), hi.append(0.0)
     capped = max_places is not None and max_places < n  # else the binaries play no role: a linear program
     if capped:
         A.append(np.r_[np.zeros(n), np.ones(n)]), lo.append(-np.inf), hi.append(float(max_places))
     res = quiet_milp(np.r_[cost, np.zeros(n)], constraints=LinearConstraint(np.array(A), np.array(lo), np.array(hi)),
                      integrality=np.r_[np.zeros(n), np.full(n, 1.0 if capped else 0.0)],
-                     bounds=Bounds(np.zeros(2 * n), np.r_[np.full(n, max_g), np.ones(n)]),
+                     bounds=Bounds(np.zeros(2 * n), np.r_[max_g, np.ones(n)]),
                      options={"mip_rel_gap": 0.0})
     return None if res.x is None else np.clip(res.x[:n], 0.0, max_g)
 
@@ -120,9 +121,10 @@ def _binding(base, at_cm, key, held, max_g, max_places, most, value) -> str:
     """Which limit holds ``key`` at ``value``: relax each and see whether the extreme moves."""
     tiny = 1e-6 * max(1.0, abs(value))
     limits = []
-    wider = extreme(base, at_cm, key, held, 10 * max_g, max_places, most)
+    wider = extreme(base, at_cm, key, held, 10 * np.asarray(max_g, dtype=float), max_places, most)
     if wider is not None and abs(wider[0] - value) > tiny:
-        limits.append(f"the {max_g:g} g most per place (--max-g)")
+        limits.append(f"the {max_g:g} g most per place (--max-g)" if np.ndim(max_g) == 0 else
+                      "the lead variables' upper bounds (design.variables.lead_g)")
     if max_places is not None and max_places < at_cm.size:
         freer = extreme(base, at_cm, key, held, max_g, None, most)
         if freer is not None and abs(freer[0] - value) > tiny:
@@ -150,8 +152,9 @@ def explain(base: dict, at_cm, labels, ref: dict, tol: dict, max_g: float, max_p
         The lead places [cm from the butt]; ``labels`` their names for a stringer.
     ref, tol : dict
         The numbers asked for and their tolerances (a number left out is free).
-    max_g : float
-        Most lead per place [g].
+    max_g : float or sequence of float
+        Most lead per place [g]: one for every place (``match --max-g``), or one each (a design's
+        lead variables' upper bounds).
     max_places : int, optional
         Most places with lead.
 

@@ -98,10 +98,13 @@ def design_spec_sheets(result: SolveResult) -> dict:
             for label, params, verified in designs}
 
 
-def solve_and_write(cfg: Config, out, log=print) -> SolveResult:
+def solve_and_write(cfg: Config, out, log=print, explain=None) -> SolveResult:
     """Solve, print the summary table and write result.json, curves.csv and sweet_spot.png to ``out``.
 
     ``result.json`` also holds the spec sheets of baseline and optimum (:func:`design_spec_sheets`).
+    ``explain(cfg)``, when given, says why a failed solve's spec-sheet targets are out of reach
+    (``{"reasons": [...], ...}`` or None, e.g. :func:`racketopt.customise.match.explain_design`):
+    its reasons lead the message, and result.json keeps it as ``unreachable``.
     On Ctrl-C only result.json is written, with status ``interrupted`` and the starts finished
     (no verification, spec sheets or figures), and :class:`~racketopt.errors.Interrupted` is raised again.
     """
@@ -116,6 +119,11 @@ def solve_and_write(cfg: Config, out, log=print) -> SolveResult:
         write_json(out / "result.json", {**exc.partial.as_dict(), "provenance": provenance(cfg)})
         exc.message = f"wrote {out}/result.json ({exc.partial.message})"
         raise
+    if result.status != "optimal" and explain is not None:
+        result.unreachable = explain(cfg)
+        if result.unreachable and result.unreachable["reasons"]:
+            result.message = (f"no lead reaches the spec-sheet targets: {'; '.join(result.unreachable['reasons'])} "
+                              f"(IPOPT: {result.message})")
     result.spec_sheets = design_spec_sheets(result)
     written = ["result.json"]
     if result.baseline_verified is not None and result.optimum_verified is not None:

@@ -72,6 +72,9 @@ class SolveResult:
     #: Why the rounded recipe of a customisation is not one to build ("" when it is, or without
     #: one), set by :func:`racketopt.optimize.outputs.solve_and_write`: the command exits 3 on it.
     no_recipe: str = ""
+    #: Why no lead reaches the design's spec-sheet targets (``reasons``, ``limits``, ``asked``), set by
+    #: :func:`racketopt.optimize.outputs.solve_and_write` on a failed solve it could explain; None otherwise.
+    unreachable: dict | None = None
 
     def as_dict(self) -> dict:
         """The ``result.json`` content (without provenance).
@@ -123,6 +126,7 @@ class SolveResult:
                            "units": units},
             "spec_sheet": self.spec_sheets,
             "constraints": _get(ov, "constraints", []),
+            **({"unreachable": self.unreachable} if self.unreachable is not None else {}),
             "objective_sensitivity": {
                 "meaning": "change of the optimal objective per unit increase of a fixed parameter or "
                            "bound, from IPOPT's parameter multipliers (envelope theorem)",
