@@ -109,3 +109,14 @@ def test_the_entries_and_the_table_read_as_the_bench_does():
     html = _numbers_html([("RA (simulated test)", 71.0, 70.43, "rating"),
                           ("string tension, in kg", 55 * 0.45359237, 40 * 0.45359237, "kg")])
     assert ">71.0<" in html and ">70.4<" in html and ">24.9<" in html and ">18.1<" in html
+
+
+def test_the_hand_knob_names_the_frames_as_spec_and_modes_do(page):
+    """It read "the racket in the hand (held) or hanging free" (issue 22, item 10: one vocabulary)."""
+    from bokeh.models import Select
+
+    from racketopt.units import FREQUENCY_NAMES
+
+    (hand,) = [m for root in page.doc.roots for m in root.select({"type": Select}) if m.name == "hand"]
+    assert FREQUENCY_NAMES["hand"] in hand.title and FREQUENCY_NAMES["free"] in hand.title
+

@@ -57,6 +57,18 @@ def test_one_vocabulary_for_the_frequencies_in_spec_and_modes(paper_pd, capsys):
     assert "hand-held frame (ball gone): mode 1 " in text
 
 
+def test_the_frame_model_uses_the_same_words_for_its_frequencies(capsys):
+    """On the frame model, modes said "free, and in the model's hand" (the explorer: tests/app): the words are
+    FREQUENCY_NAMES' there too."""
+    from racketopt.units import FREQUENCY_NAMES
+
+    assert main(["modes", str(ROOT / "configs" / "rackets" / "babolat_pure_drive_2021.yaml")]) == 0
+    head, columns = capsys.readouterr().out.splitlines()[:2]
+    for which in ("free", "hand"):
+        assert FREQUENCY_NAMES[which] in head and f"{FREQUENCY_NAMES[which]} [Hz]" in columns
+    assert "model's hand" not in head
+
+
 def test_simulate_says_e_a_is_not_physical_on_paper(paper_pd, tmp_path, capsys):
     assert main(["simulate", str(paper_pd), "--out", str(tmp_path)]) == 0
     assert "rebound speed and e_A: not physical" in capsys.readouterr().out

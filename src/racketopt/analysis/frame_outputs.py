@@ -194,10 +194,10 @@ def frame_modes_lines(cfg: Config) -> list[str]:
     model = frame_of(cfg)
     f = model.modes.frequencies_hz
     held = model.held_modes() if model.grip is not None else None
-    lines = ["mode  free frame [Hz]  hand-held [Hz]  damping [%]  nodes [cm from the tip]"]
+    lines = ["mode  free frame [Hz]  hand-held frame [Hz]  damping [%]  nodes [cm from the tip]"]
     for i in range(min(4, len(f))):
         nodes = ", ".join(f"{(model.sheet.length - n) * 100:.1f}" for n in sorted(model.modes.nodes(i + 1))[::-1])
-        h = f"{held[0][i]:14.1f}  {held[1][i] * 100:11.2f}" if held is not None else f"{'-':>14}  {'-':>11}"
+        h = f"{held[0][i]:20.1f}  {held[1][i] * 100:11.2f}" if held is not None else f"{'-':>20}  {'-':>11}"
         lines.append(f"{i + 1:>4}  {f[i]:15.1f}  {h}  {nodes}")
     return lines
 

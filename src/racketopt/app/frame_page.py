@@ -17,7 +17,7 @@ from bokeh.plotting import figure
 
 from ..analysis.frame_outputs import LABELS
 from ..config.frame_section import HANDS
-from ..units import bench_value
+from ..units import FREQUENCY_NAMES, bench_value
 from .frame_session import FRAME_KNOBS, FRAME_RANGES, FrameExplorerSession, FrameViews
 from .page import BASELINE, CURRENT, NOTE, PAGE_TEMPLATE, Entry, _numbers_html, knob_entry, spec_entry, steady_range
 from .sources import padded
@@ -127,7 +127,8 @@ class FramePage:
                                     0.1, self.session.point_cm)]
         lo, hi = FRAME_RANGES["v0"]
         items.append(self._numeric_knob("v0", FRAME_KNOBS["v0"][1], lo, hi, 0.5, float(knobs["v0"])))
-        hand = Select(title="the racket in the hand (held) or hanging free", value=knobs["hand"], options=list(HANDS), name="hand",
+        hand = Select(title=f"{FREQUENCY_NAMES['hand']} (held) or {FREQUENCY_NAMES['free']} (free)",
+                      value=knobs["hand"], options=list(HANDS), name="hand",
                       css_classes=["select-hand"])
         self.hand, self.hand_note = hand, Div(text="", styles=NOTE, width=330, css_classes=["note-hand"])
         hand.on_change("value", lambda _a, _o, new: self._set("hand", new))

@@ -18,7 +18,7 @@ def frame_modes_command(cfg, args) -> int:
     if args.p is not None:
         raise BadInput(f"{cfg.source}: --p: the frame's modes (free, and in the hand) take no impact point")
     out = None if args.out is None else check_output_folder(args.out, files=("modes.png",))
-    print(f"{cfg.name}: modes of the frame (free, and in the model's hand)")
+    print(f"{cfg.name}: bending modes, free frame and hand-held frame")
     print("\n".join(frame_modes_lines(cfg)))
     if out is not None:
         with run_lock(out):
