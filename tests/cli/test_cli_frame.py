@@ -272,7 +272,7 @@ def test_an_optimal_frame_solve_with_no_recipe_to_build_exits_3(tmp_path, monkey
     record = {"status": "optimal", "ipopt_status": "Solve_Succeeded", "written": ["result.json"],
               "recipe": {"usable": False, "not_usable_because": "no 0.5 g step holds swingweight_kgcm2"}}
     monkeypatch.setattr(frame_solve, "solve_frame", lambda cfg, space: None)
-    monkeypatch.setattr(frame_outputs, "write_frame_solve", lambda cfg, result, out: record)
+    monkeypatch.setattr(frame_outputs, "write_frame_solve", lambda cfg, result, out, explain=None: record)
     monkeypatch.setattr(frame_outputs, "frame_solve_lines", lambda rec: ["NO RECIPE TO BUILD: ..."])
     import racketopt as ro
 

@@ -447,3 +447,24 @@ def test_a_failed_solve_says_why_its_targets_are_out_of_reach(tmp_path, capsys):
     assert data["message"].startswith("no lead reaches the spec-sheet targets")
     assert "## " in (tmp_path / "out" / "recipe.md").read_text() and "the most balance" in \
         (tmp_path / "out" / "recipe.md").read_text()
+
+
+def test_a_frame_design_s_unreachable_bounds_are_explained_as_the_lumped_design_s(tmp_path):
+    """The frame model's design.constraints (balance_cm, swingweight_kgcm2 as [min, max]) reach the same
+    explanation: the rigid-body numbers of both models are the spec sheet's, lead adds the same."""
+    from racketopt.config import loads as load_text
+    from racketopt.customise.match import explain_design
+
+    frame = load_text(UNREACHABLE.replace("kind: lumped, formulation: paper, contact: linear", "kind: frame")
+                      .replace("  objective: {name: min_peak, p: 0.05}\n",
+                               "  objective: {name: worst_vibration, zone_from_tip_cm: [12, 22], points: 3}\n")
+                      .replace("  constraints:\n    spec:\n      balance_cm: {target: 33.0, tolerance: 0.02}\n"
+                               "      swingweight_kgcm2: {target: 330, tolerance: 1}\n",
+                               "  constraints: {balance_cm: [32.98, 33.02], swingweight_kgcm2: [329, 331]}\n")
+                      .replace("  solver: {starts: 1, samples: 120}\n", "")
+                      .replace("simulation: {window: 0.005, rtol: 1.0e-8, atol: 1.0e-10}\n", "")
+                      % "", "frame.yaml")
+    assert frame.kind == "frame" and frame.frame_design is not None
+    lumped = load_text(UNREACHABLE % "", "unreach.yaml")
+    on_frame, on_lumped = explain_design(frame), explain_design(lumped)
+    assert on_frame["reasons"] and on_frame["reasons"] == on_lumped["reasons"]

@@ -42,14 +42,19 @@ def solve_frame_command(cfg, args, out_dir, failed) -> int:
     out = out_dir(args, cfg.name, files=("result.json", "curves.csv", "sweet_spot.png", "recipe.md", "customised.yaml")
                   + report)
     with run_lock(out):
+        from ..customise.match import explain_design
+
         result = solve_frame(cfg, space)
-        record = write_frame_solve(cfg, result, out)
+        record = write_frame_solve(cfg, result, out, explain=explain_design)
         print("\n".join(frame_solve_lines(record)))
         print(f"wrote {out}/{', '.join(record['written'])}")
         if args.report:
             from ..report.frame_report import write_frame_report
             write_frame_report(cfg, out, result, record, log=lambda m: print(f"  {m}"))
             print(f"wrote {out}/report.html, report.md, sensitivity.csv, report_frame_sensitivity.png")
+    if record["status"] == "failed" and record.get("unreachable"):
+        return failed(f"solve failed: no lead reaches the spec-sheet bounds: {'; '.join(record['unreachable']['reasons'])}"
+                      f" (IPOPT {record['ipopt_status']})")
     if record["status"] == "failed":
         return failed(f"solve failed: IPOPT {record['ipopt_status']}, or a constraint does not hold as written")
     recipe = record.get("recipe") or {}

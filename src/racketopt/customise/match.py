@@ -111,10 +111,11 @@ def explain_design(cfg) -> dict | None:
 
     For a solve that failed: a design on a racket whose only variables are lead at places
     (``design.variables.lead_g``, each from 0 to its upper bound [g]) and the string tension
-    (which moves no mass), with targets ``design.constraints.spec`` on mass [g], balance [cm] or
-    swingweight [kg cm^2] given as ``target ± tolerance`` (both bounds). One-sided bounds, lead
-    variables with a lower bound above 0 and designs that also move the masses or stiffnesses
-    are not explained (None): their reach is not the lead's alone.
+    (which moves no mass), with bounds on mass [g], balance [cm] or swingweight [kg cm^2] on
+    both sides (``design.constraints.spec`` of the lumped model, ``design.constraints`` of the
+    frame model; a target ± tolerance is such a pair). One-sided bounds, lead
+    variables with a lower bound above 0, a total lead budget and designs that also move the
+    masses or stiffnesses are not explained (None): their reach is not the places' alone.
 
     Returns
     -------
@@ -123,25 +124,38 @@ def explain_design(cfg) -> dict | None:
         reachable on its own: the combination or the solve is then what failed), and
         ``asked`` (the targets and tolerances); None for a design this does not cover.
     """
-    d = cfg.design
-    if cfg.racket is None or d is None:
+    if cfg.racket is None:
         return None
-    lead = [v for v in d.variables if v.name.startswith(LEAD_PREFIX)]
-    if not lead or any(not v.name.startswith(LEAD_PREFIX) and v.name != TENSION for v in d.variables) or \
-            any(v.lower > 0 for v in lead):
+    variables, bounds = _design_of(cfg)
+    lead = {n: (lo, hi) for n, (lo, hi) in variables.items() if n.startswith(LEAD_PREFIX)}
+    if not lead or any(not n.startswith(LEAD_PREFIX) and n != TENSION for n in variables) or \
+            any(lo > 0 for lo, _hi in lead.values()) or "lead_total_g" in bounds:
         return None
-    two_sided = {q: (lo, hi) for q, lo, hi in d.constraints.spec if q in MATCHED and lo is not None and hi is not None}
+    two_sided = {q: (lo, hi) for q, (lo, hi) in bounds.items() if q in MATCHED and lo is not None and hi is not None}
     if not two_sided:
         return None
     ref = {q: 0.5 * (lo + hi) for q, (lo, hi) in two_sided.items()}
     tol = {q: 0.5 * (hi - lo) for q, (lo, hi) in two_sided.items()}
     cfg = with_configured_lead(cfg)
     known = lead_positions(cfg.racket)
-    names = [v.name[len(LEAD_PREFIX):] for v in lead]
+    names = [n[len(LEAD_PREFIX):] for n in lead]
     base = rigid_numbers(cfg.params, cfg.racket.geometry)
     found = explain(base, [known[n].from_butt * 100 for n in names], [known[n].label for n in names], ref, tol,
-                    [v.upper for v in lead])
+                    [hi for _lo, hi in lead.values()])
     return {**found, "asked": {q: {"target": ref[q], "tolerance": tol[q]} for q in ref}}
+
+
+def _design_of(cfg) -> tuple[dict, dict]:
+    """A config's design variables ``{name: (lower, upper)}`` and spec-sheet bounds ``{quantity: (min, max)}``,
+    from the lumped model's design section or the frame model's (the same names and bench units)."""
+    if getattr(cfg, "frame_design", None) is not None:
+        return dict(cfg.frame_design.variables), dict(cfg.frame_design.constraints)
+    if cfg.design is None:
+        return {}, {}
+    c = cfg.design.constraints
+    budget = {} if c.lead_total_max_g is None else {"lead_total_g": (None, c.lead_total_max_g)}
+    return {v.name: (v.lower, v.upper) for v in cfg.design.variables}, {
+        **{q: (lo, hi) for q, lo, hi in c.spec}, **budget}
 
 
 def _solve(target, names, upper, ref, tol, closest: bool):

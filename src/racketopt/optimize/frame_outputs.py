@@ -59,9 +59,10 @@ def sheet_numbers(model: FrameModel, sweep: FrameSweep) -> dict:
             "node_from_tip_cm": spots["node_mode_1"]["from_tip_cm"]}
 
 
-def write_frame_solve(cfg: Config, result: FrameSolveResult, out) -> dict:
+def write_frame_solve(cfg: Config, result: FrameSolveResult, out, explain=None) -> dict:
     """Write a frame solve's files into ``out``; returns the result as in ``result.json`` (with
-    ``written``: the files' names)."""
+    ``written``: the files' names). ``explain(cfg)``, when given, says why a failed solve's
+    spec-sheet bounds are out of the lead's reach (``unreachable``, as on the lumped model)."""
     from ..plots import save_figure
     from ..plots.frame import frame_design_figure
 
@@ -99,6 +100,10 @@ def write_frame_solve(cfg: Config, result: FrameSolveResult, out) -> dict:
                        "optimum": sheet_numbers(result.model, after)},
         "provenance": frame_record(cfg, result.model, nlp="reduced basis of the baseline's modes (Ritz), "
                                    "smoothed contact; verified on the optimum's own modes, exact contact")}
+    if result.status == "failed" and explain is not None:
+        found = explain(cfg)
+        if found and found["reasons"]:
+            record["unreachable"] = found
     written = ["result.json", "curves.csv", "sweet_spot.png"]
     if result.recipe is not None:
         why_not = not_usable(result)
