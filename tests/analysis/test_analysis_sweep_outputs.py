@@ -100,7 +100,7 @@ def test_the_sweep_figure_carries_the_caveat_of_its_sweet_spot(tmp_path, pure_dr
 def test_without_a_racket_the_paper_s_sweet_spot_has_no_caveat(paper_sweep):
     """The paper's rod (no racket section): its vibration sweet spot is the paper's own, with no caveat."""
     _cfg, _spots, out = paper_sweep
-    assert json.loads((out / "summary.json").read_text())["sweet_spot_caveat"] is None
+    assert "sweet_spot_caveat" not in json.loads((out / "summary.json").read_text())  # no key, not a null
 
 
 def test_missing_rebounds_are_empty_cells_with_a_message(tmp_path, paper_config_path):

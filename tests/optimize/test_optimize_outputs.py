@@ -14,9 +14,7 @@ from racketopt.optimize import solve_and_write
 #: The keys of result.json before the spec sheets (a config without a racket section).
 RESULT_KEYS = ["status", "message", "formulation", "contact", "objective", "design", "baseline_design", "variables",
                "sweet_spot", "constraints", "objective_sensitivity", "solver", "provenance"]
-#: (``caveat``: issue 22, item 8; None for both designs on the paper's rod)
-SWEET_SPOT_KEYS = ["baseline", "optimum", "target", "caveat", "width_level", "width_baseline", "width_optimum",
-                   "units"]
+SWEET_SPOT_KEYS = ["baseline", "optimum", "target", "width_level", "width_baseline", "width_optimum", "units"]
 
 ONE_VAR = {"name": "one_variable", "model": {"formulation": "paper", "contact": "linear"},
            "sweep": {"points": 41},
@@ -155,4 +153,4 @@ def test_result_json_carries_the_caveat_of_its_sweet_spot_and_objective(pure_dri
                        "design": {"variables": {"k3": [3.0e4, 1.2e5]}, "objective": {"name": "min_peak", "p": 0.05}}})
     checked = verify(paper, paper.params)
     bare = SolveResult("optimal", "", paper, paper.params, paper.params, checked, checked, [], 0.0, 0, 0.0).as_dict()
-    assert bare["objective"]["caveat"] is None and bare["sweet_spot"]["caveat"] == {"baseline": None, "optimum": None}
+    assert "caveat" not in bare["objective"] and "caveat" not in bare["sweet_spot"]  # no caveat: no key, not a null

@@ -3,7 +3,6 @@ at the next compiled call; never raised twice, and never where a worker ignores 
 
 from __future__ import annotations
 
-import os
 import signal
 
 import pytest
@@ -11,8 +10,20 @@ import pytest
 from racketopt.simulation.interrupts import interruptible
 
 
+@pytest.fixture(autouse=True)
+def default_ctrl_c():
+    """Ctrl-C with Python's default handler, as a command starts with it (whatever ran before in this process)."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
 def _ctrl_c():
-    os.kill(os.getpid(), signal.SIGINT)  # a real signal: the handler runs as Python delivers it
+    """Ctrl-C as Python delivers it: the SIGINT handler in force, called in the main thread (the OS's delivery
+    is a real signal in the IPOPT test below)."""
+    handler = signal.getsignal(signal.SIGINT)
+    if callable(handler):
+        handler(signal.SIGINT, None)
 
 
 def _swallowed():
@@ -98,7 +109,11 @@ def test_a_real_ipopt_solve_stopped_by_ctrl_c_raises():
     x = ca.MX.sym("x", 200)
     solver = ca.nlpsol("s", "ipopt", {"x": x, "f": ca.sumsqr(ca.sin(x) - 0.3) + ca.sum1(x ** 4)},
                        {"print_time": False, "ipopt": {"print_level": 0, "max_iter": 100000, "tol": 1e-300}})
-    threading.Timer(0.3, _ctrl_c).start()
+    def real_ctrl_c():  # a real SIGINT, raised in a thread that does not block it; Python runs the handler in main
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+        signal.raise_signal(signal.SIGINT)
+
+    threading.Timer(0.3, real_ctrl_c).start()
     t0 = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
         while time.perf_counter() - t0 < 60:  # each solve short; the Ctrl-C lands inside one of them

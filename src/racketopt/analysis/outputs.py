@@ -169,7 +169,8 @@ def write_sweep(cfg: Config, out) -> ThreeSweetSpots:
     placed = spots.as_dict(geometry)
     for kind, note in notes.items():
         placed[kind]["note"] = note
-    write_json(out / "summary.json", {"status": "ok", **curve.as_dict(), "sweet_spot_caveat": spot_text,
+    write_json(out / "summary.json", {"status": "ok", **curve.as_dict(),
+                                      **({"sweet_spot_caveat": spot_text} if spot_text else {}),  # none: no key
                                       "sweet_spots": placed, "units": SWEEP_UNITS,
                                       "provenance": provenance(cfg, design=cfg.params.as_dict())})
     return spots

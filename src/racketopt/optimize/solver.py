@@ -94,6 +94,9 @@ class SolveResult:
             sweet_spot.update({f"{k}_from_tip_cm": None if p is None else float(g.from_tip(p)) * 100
                                for k, p in list(sweet_spot.items())})
             units["from_tip_cm"] = "cm"
+        spots_caveat = {k: text for k in ("baseline", "optimum")
+                        if (text := spot_caveat(self.cfg, "vibration", sweet_spot.get(f"{k}_from_tip_cm")))}
+        objective_caveat = caveats(self.cfg).get(objective_kind(self.cfg) or "")
         return {
             "status": self.status,
             "message": self.message,
@@ -109,7 +112,7 @@ class SolveResult:
                 "peak_to_peak_optimum": _get(ov, "peak_to_peak"),
                 "nlp_value": self.nlp_objective,
                 "units": objective_unit(d.objective),
-                "caveat": caveats(self.cfg).get(objective_kind(self.cfg) or ""),
+                **({"caveat": objective_caveat} if objective_caveat else {}),
             },
             "design": self.optimum.as_dict(),
             "baseline_design": self.baseline.as_dict(),
@@ -118,8 +121,7 @@ class SolveResult:
                            "optimum": self.values.get(v.name, variable_baseline(self.cfg, v.name))}
                           for v in d.variables],
             "sweet_spot": {**sweet_spot,
-                           "caveat": {k: spot_caveat(self.cfg, "vibration", sweet_spot.get(f"{k}_from_tip_cm"))
-                                      for k in ("baseline", "optimum")},
+                           **({"caveat": spots_caveat} if spots_caveat else {}),  # no caveat, no key (not a null)
                            "width_level": _get(bs, "level"),
                            "width_baseline": _get(bs, "width"),
                            "width_optimum": _get(os_, "width"),
