@@ -187,3 +187,22 @@ def test_the_solve_note_reads_at_the_bench_s_resolution_with_its_unit():
     assert solve_note(result) == "optimal: objective 9,642 rad/s² (baseline 11,957 rad/s²)"
     failed = SolveResult("failed", "", cfg, cfg.params, cfg.params, None, None, [], 0.0, 0, 0.0)
     assert solve_note(failed) == "failed: objective – (baseline –)"
+
+
+def test_a_loaded_optimum_clears_a_refused_box(racket_page, monkeypatch):
+    """After a solve's optimum was loaded, a box still showing a refused value (and "not applied") contradicted
+    its slider and the views: the loaded design is what every box shows, as after a reset."""
+    from types import SimpleNamespace
+
+    import racketopt.app.page as page_module
+
+    page = racket_page
+    entry = page.entries["string_tension_lb"]
+    entry.box.value = "500"
+    page._apply_pending()
+    assert entry.box.title == "not applied"
+    monkeypatch.setattr(page_module, "solve_note", lambda _result: "optimal")
+    page.solve_button, page.solve_note = SimpleNamespace(disabled=True), SimpleNamespace(text="")  # (no design here)
+    page._solved(SimpleNamespace(values={"string_tension_lb": 60.0}), "")
+    assert page.session.custom["string_tension_lb"] == 60.0
+    assert entry.box.title != "not applied" and entry.note.text == "" and float(entry.box.value) == 60.0

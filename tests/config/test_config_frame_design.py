@@ -17,6 +17,15 @@ def test_a_frame_design_is_read_in_bench_units(frame_config):
     assert d.constraints["swingweight_kgcm2"] == (315.0, 325.0)
 
 
+def test_a_lower_bound_of_zero_reads_as_no_lower_bound(frame_config):
+    """[0, 325] was refused ("must be positive") once bench numbers got a racket's range; 0 is how a
+    [lower, upper] pair says "no lower bound". Any other number below a racket's range is still refused."""
+    cfg = frame_config({"design": {**GOOD, "constraints": {"swingweight_kgcm2": [0, 325], "mass_g": [0, 330]}}})
+    assert cfg.frame_design.constraints == {"swingweight_kgcm2": (0.0, 325.0), "mass_g": (0.0, 330.0)}
+    with pytest.raises(ConfigError, match=r"design.constraints.mass_g\[0\]"):
+        frame_config({"design": {**GOOD, "constraints": {"mass_g": [50, 330]}}})
+
+
 def test_lead_variables_sit_at_the_named_positions_and_round_to_the_bench(frame_config):
     cfg = frame_config({"racket.lead_positions_cm": {"bumper": 66.5},
                         "design": {**GOOD, "variables": {"lead_g": {"12_oclock": [0, 4], "bumper": [0, 2]}},

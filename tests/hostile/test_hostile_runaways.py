@@ -157,8 +157,11 @@ def test_ctrl_c_stops_a_solve_inside_ipopt(tmp_path, workers):
     proc = _cli("solve", cfg, "--out", out)
     _wait_for_line(proc, "start 1/")  # inside IPOPT: the next starts are running
     proc.send_signal(signal.SIGINT)
+    guard = threading.Timer(60, proc.kill)  # a lost Ctrl-C would run all 200 starts (minutes): fail, not hang
+    guard.start()
     err = proc.stderr.read()
-    proc.wait(timeout=60)  # a lost Ctrl-C would run all 200 starts (minutes)
+    proc.wait()
+    guard.cancel()
     assert proc.returncode == 130, err
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("racketopt: interrupted: wrote"), err
@@ -228,8 +231,11 @@ def test_a_killed_solve_leaves_no_workers(tmp_path):
     family = _descendants(proc.pid)
     assert family, "the solve started no worker processes"
     proc.kill()
-    proc.stderr.read()  # hung for good while the workers held the pipes (stdout is drained alongside)
-    proc.wait(timeout=30)
+    guard = threading.Timer(30, lambda: [os.kill(p, signal.SIGKILL) for p in family if _alive(p)])
+    guard.start()  # workers holding the pipes would hang the read for good: they are killed, the test fails
+    proc.stderr.read()  # (stdout is drained alongside)
+    proc.wait()
+    guard.cancel()
     deadline = time.monotonic() + 30.0  # each worker looks for its caller every 0.5 s
     while any(_alive(p) for p in family) and time.monotonic() < deadline:
         time.sleep(0.1)

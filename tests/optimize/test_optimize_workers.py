@@ -128,3 +128,22 @@ def test_workers_default_is_all_cores(tmp_path):
     text = ("name: w\nmodel: {formulation: paper, contact: linear}\n"
             "design:\n  variables: {k3: [3.0e+4, 1.2e+5]}\n  objective: {name: min_peak, p: 0.125}\n")
     assert loads(text, str(tmp_path / "w.yaml"), "w").design.solver.workers == 0
+
+
+def test_the_forkserver_starts_with_ctrl_c_ignored(monkeypatch):
+    """A terminal's Ctrl-C (to the whole process group) while the forkserver imported its preload printed the
+    server's traceback over the run's one line: the server is spawned with SIGINT ignored (inherited through its
+    exec), and the caller's handler is back right after."""
+    import multiprocessing.forkserver
+    import signal
+
+    from racketopt.optimize import workers
+
+    seen = []
+    monkeypatch.setattr(multiprocessing.forkserver, "ensure_running",
+                        lambda: seen.append(signal.getsignal(signal.SIGINT)))
+    before = signal.getsignal(signal.SIGINT)
+    ctx = workers.mp_context()
+    if ctx.get_start_method() != "forkserver":
+        pytest.skip("no forkserver on this platform")
+    assert seen == [signal.SIG_IGN] and signal.getsignal(signal.SIGINT) is before

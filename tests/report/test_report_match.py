@@ -43,3 +43,14 @@ def test_a_met_request_is_a_recipe_with_its_config(tmp_path, capsys):
     assert (out / "matched.yaml").exists() and (out / "recipe.md").read_text().startswith("# Recipe:")
     assert json.loads((out / "match.json").read_text())["not_usable_because"] is None
 
+
+
+def test_a_failed_match_removes_the_matched_config_an_earlier_run_left(tmp_path, capsys):
+    """A failed match wrote no matched.yaml, but the one of an earlier, met request in the same folder stayed,
+    headed "(matched)", beside a recipe.md titled "Not a recipe"."""
+    out = tmp_path / "m"
+    met = ["match", "--target-sw", "335", "--target-balance-cm", "33.4", str(PURE_DRIVE), "--out", str(out)]
+    assert main(met) == 0 and (out / "matched.yaml").exists()
+    missed = ["match", "--target-sw", "322", "--target-balance-cm", "34.0", str(PURE_DRIVE), "--out", str(out)]
+    assert main(missed) == 3
+    assert not (out / "matched.yaml").exists() and (out / "recipe.md").read_text().startswith("# Not a recipe:")

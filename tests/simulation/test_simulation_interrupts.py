@@ -82,9 +82,25 @@ def test_the_handler_is_restored_and_the_flag_starts_clear():
         with interruptible():
             _swallowed()
     assert signal.getsignal(signal.SIGINT) is before
+    from racketopt.simulation import interrupts
+
+    interrupts._pending.set()  # a Ctrl-C left over from an earlier run in this process
     with interruptible():  # a new command: the old Ctrl-C is not its
         with interruptible():
             pass
+
+
+def test_a_second_ctrl_c_swallowed_while_the_first_is_handled_is_raised():
+    """The exemption for the Ctrl-C being handled is for a block's start only: one lost inside the block that
+    makes the first's partial result is a new one."""
+    with pytest.raises(KeyboardInterrupt):
+        with interruptible():
+            try:
+                with interruptible():
+                    _ctrl_c()
+            except KeyboardInterrupt:
+                with interruptible():  # the partial result's evaluation, where IPOPT swallows the second
+                    _swallowed()
 
 
 def test_a_worker_that_ignores_ctrl_c_keeps_ignoring_it():

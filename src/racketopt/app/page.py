@@ -509,7 +509,9 @@ class ExplorerPage:
         values = dict(result.values)
         ok, message = self.session.load_design(values)
         self.solve_note.text = solve_note(result) + "; " + ("optimum loaded into the knobs" if ok else message)
-        if ok:
+        if ok:  # every box shows the loaded design: a refused value typed before is gone, as on a reset
+            for entry in self.entries.values():
+                entry.report(True)
             self.refresh()
 
 

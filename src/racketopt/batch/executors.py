@@ -9,14 +9,13 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import contextlib
-import multiprocessing as mp
 import os
 import signal
 import sys
 from collections.abc import Iterator
 
 from ..config import ConfigError
-from ..optimize.workers import die_with_caller
+from ..optimize.workers import die_with_caller, mp_context as worker_context
 from .worker import run_case
 
 
@@ -31,11 +30,7 @@ def mp_context():
     IPOPT) and CasADi objects that a forked child would inherit half-way; forkserver
     children start from a clean single-threaded server that has imported racketopt once.
     """
-    if "forkserver" in mp.get_all_start_methods():
-        ctx = mp.get_context("forkserver")
-        ctx.set_forkserver_preload(["racketopt.batch"])
-        return ctx
-    return mp.get_context("spawn")
+    return worker_context("racketopt.batch")  # the server started with Ctrl-C ignored while it imports
 
 
 def init_worker(main_pid: int, log_path: str | None):

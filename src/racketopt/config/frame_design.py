@@ -95,12 +95,18 @@ class FrameDesign:
         return tuple(n for n in self.variables if n.startswith(LEAD_PREFIX))
 
 
+def _is_zero(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and v == 0
+
+
 def _pair(tree: Tree, key: str, value: Any, lo=None, hi=None, length_cm: float | None = None) -> tuple[float, float]:
     """``[lower, upper]`` within ``lo`` .. ``hi``; a mass [g], balance [cm] or swingweight [kg cm²] within a racket's
-    range instead (:func:`racketopt.config.yamltree.bench_number`; ``length_cm``: the frame's length [cm])."""
+    range instead (:func:`racketopt.config.yamltree.bench_number`; ``length_cm``: the frame's length [cm]). A lower
+    bound of 0 is taken as written: no lower bound (``swingweight_kgcm2: [0, 325]``)."""
     if not isinstance(value, (list, tuple)) or len(value) != 2:
         raise tree.error(key, "give [lower, upper]")
-    a, b = (bench_number(tree, f"{key}[{i}]", v, length_cm, minimum=lo, maximum=hi) for i, v in enumerate(value))
+    a, b = (0.0 if i == 0 and _is_zero(v) else  # 0: no lower bound, as a [0, max] reads (a racket's floor is above)
+            bench_number(tree, f"{key}[{i}]", v, length_cm, minimum=lo, maximum=hi) for i, v in enumerate(value))
     if not a < b:
         raise tree.error(key, f"lower must be below upper (got [{a:g}, {b:g}])")
     return float(a), float(b)

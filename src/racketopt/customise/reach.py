@@ -141,7 +141,7 @@ def _numbers(held) -> str:
     return " and ".join(f"{WORDS[k]} {v:.{DIGITS[k]}f} {UNITS[k]}" for k, v in held.items()) or "nothing else held"
 
 
-def explain(base: dict, at_cm, labels, ref: dict, tol: dict, max_g: float, max_places: int | None = None) -> dict:
+def explain(base: dict, at_cm, labels, ref: dict, tol: dict, max_g, max_places: int | None = None) -> dict:
     """Why no lead reaches ``ref``, in bench terms, and what is reachable.
 
     Parameters

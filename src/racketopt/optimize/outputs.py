@@ -119,11 +119,11 @@ def solve_and_write(cfg: Config, out, log=print, explain=None) -> SolveResult:
         write_json(out / "result.json", {**exc.partial.as_dict(), "provenance": provenance(cfg)})
         exc.message = f"wrote {out}/result.json ({exc.partial.message})"
         raise
-    if result.status != "optimal" and explain is not None:
-        result.unreachable = explain(cfg)
-        if result.unreachable and result.unreachable["reasons"]:
-            result.message = (f"no lead reaches the spec-sheet targets: {'; '.join(result.unreachable['reasons'])} "
-                              f"(IPOPT: {result.message})")
+    found = explain(cfg) if result.status != "optimal" and explain is not None else None
+    if found and found["reasons"]:  # (only a reason is kept: as on the frame model)
+        result.unreachable = found
+        result.message = f"no lead reaches the spec-sheet targets: {'; '.join(found['reasons'])} " \
+                         f"(IPOPT: {result.message})"
     result.spec_sheets = design_spec_sheets(result)
     written = ["result.json"]
     if result.baseline_verified is not None and result.optimum_verified is not None:

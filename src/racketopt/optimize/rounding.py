@@ -31,6 +31,7 @@ import itertools
 import math
 import os
 import sys
+import threading
 
 import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, milp
@@ -51,7 +52,8 @@ PLACE_COST = 0.1
 REACH = 1
 MAX_COMBINATIONS = 200_000
 _INSET = 1e-6  # the tolerance rows drawn this fraction of a tolerance inside: HiGHS accepts rows 1e-7 outside
-
+#: Held while file descriptor 1 is redirected by :func:`quiet_milp`.
+_MILP_LOCK = threading.Lock()
 
 
 def quiet_milp(*args, **kwargs):
@@ -59,15 +61,20 @@ def quiet_milp(*args, **kwargs):
 
     HiGHS's branch and bound prints a debug line of its own to stdout even when silenced
     ("HighsMipSolverData::transformNewIntegerFeasibleSolution tmpSolver.run();", HiGHS issue 2783).
+    With ``RACKETOPT_DEBUG=1`` nothing is redirected.
     """
-    sys.stdout.flush()
-    saved, null = os.dup(1), os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(null, 1)
+    if os.environ.get("RACKETOPT_DEBUG"):
         return milp(*args, **kwargs)
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved), os.close(null)
+    with _MILP_LOCK:  # one redirect at a time: threads (the explorer's solve beside its page) never nest them
+        sys.stdout.flush()
+        saved, null = os.dup(1), os.open(os.devnull, os.O_WRONLY)
+        try:
+            os.dup2(null, 1)
+            return milp(*args, **kwargs)
+        finally:
+            os.dup2(saved, 1)
+            os.close(saved), os.close(null)
+
 
 def _grid(lower: float, upper: float, step: float) -> tuple[int, int]:
     """The first and last multiple of ``step`` in [lower, upper], in steps."""

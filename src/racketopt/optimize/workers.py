@@ -46,13 +46,33 @@ def worker_count(requested: int, tasks: int) -> int:
     return max(1, min(requested, tasks))
 
 
-def mp_context():
-    """Start method of the workers: forkserver where available (racketopt.optimize preloaded), else spawn."""
+def mp_context(preload: str = "racketopt.optimize"):
+    """Start method of the workers: forkserver where available (``preload`` imported in it, and the
+    server started now, :func:`start_forkserver`), else spawn."""
     if "forkserver" in mp.get_all_start_methods():
         ctx = mp.get_context("forkserver")
-        ctx.set_forkserver_preload(["racketopt.optimize"])
+        ctx.set_forkserver_preload([preload])
+        start_forkserver()
         return ctx
     return mp.get_context("spawn")
+
+
+def start_forkserver() -> None:
+    """Start the forkserver (if it is not running) with Ctrl-C ignored while it imports its preload.
+
+    The server protects itself from Ctrl-C only after its imports (a second or two), and a terminal's
+    Ctrl-C goes to the whole process group: one in that time printed the server's traceback over the
+    run's one line. The ignored disposition is inherited through its exec; the caller's own handler
+    is back as soon as the server is spawned (milliseconds).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        mp.forkserver.ensure_running()
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        mp.forkserver.ensure_running()
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _die_with_parent() -> bool:

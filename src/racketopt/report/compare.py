@@ -196,10 +196,16 @@ def comfort_lines(c: Comparison) -> list[str]:
     return lines
 
 
-def off_strings_notes(c: Comparison, rackets) -> list[str]:
+def _off_strings(r: RacketResult, kind: str) -> str | None:
+    """The "off the strings: ..." part of a sweet spot's caveat, or None when it lies on the strung face."""
+    return next((part for part in (_spot_caveat(r, kind) or "").split(" | ") if part.startswith("off the strings")),
+                None)
+
+
+def off_strings_notes(rackets) -> list[str]:
     """``"<racket>: <kind> sweet spot off the strings: ..."`` for every sweet spot off its racket's strung face."""
-    return [f"{r.label}: {kind} sweet spot {part}" for r in rackets for kind in CRITERIA
-            for part in (_spot_caveat(r, kind) or "").split(" | ") if part.startswith("off the strings")]
+    return [f"{r.label}: {kind} sweet spot {_off_strings(r, kind)}" for r in rackets for kind in CRITERIA
+            if _off_strings(r, kind)]
 
 
 def curves_tags(c: Comparison, rackets) -> dict[str, str]:
@@ -207,8 +213,7 @@ def curves_tags(c: Comparison, rackets) -> dict[str, str]:
     rackets' sweet spot of that kind lies off the strings."""
     tags = {}
     for kind in CRITERIA:
-        off = [r.label for r in rackets if any(part.startswith("off the strings")
-                                               for part in (_spot_caveat(r, kind) or "").split(" | "))]
+        off = [r.label for r in rackets if _off_strings(r, kind)]
         parts = [criterion_tag(c, kind), f"sweet spot off the strings: {', '.join(off)}" if off else ""]
         tags[kind] = "; ".join(p for p in parts if p)
     return tags
@@ -343,7 +348,7 @@ def build_compare(c: Comparison) -> Report:
     if ok:
         curves = [RacketCurves(r.label, r.cfg.racket.geometry, r.spots.curves(), *_density(r)) for r in ok]
         fig = compare_curves_figure(curves, "Vibration, shock and power curves on one racket axis "
-                                    "(each racket's own curves and hit density)", [*c.notes, *off_strings_notes(c, ok)],
+                                    "(each racket's own curves and hit density)", [*c.notes, *off_strings_notes(ok)],
                                     curves_tags(c, ok), _words(c)["styles"])
         rep.figure("compare_curves.png", render_png(fig), "The three curves of every racket over the distance "
                    "from the tip, each sweet spot marked; shaded: the hit density on each frame (right axis).")
@@ -360,7 +365,7 @@ def build_compare(c: Comparison) -> Report:
     notes = list(c.notes)
     for r in ok:
         notes += [f"{r.label}: {m}" for m in r.sheet.messages]
-        notes += off_strings_notes(c, [r])
+        notes += off_strings_notes([r])
         notes += [f"{r.label}: {s.message}" for s in r.stats.values() if s.message]
     rep.ul(notes or ["none"])
     rep.h(2, "How it was computed")

@@ -180,6 +180,8 @@ def match_and_write(reference, target, out, positions, max_g: float, tolerances:
                   *("  " + step for step in instructions(lead, None)), *([kept] if kept else [])]
         write_text(out / "matched.yaml", config_text(data, header))
         written.append("matched.yaml")
+    else:  # an earlier run's matched racket must not stand beside a "Not a recipe"
+        (out / "matched.yaml").unlink(missing_ok=True)
     more = result.one_more_place
     write_json(out / "match.json", {
         "status": result.status, "message": result.message,

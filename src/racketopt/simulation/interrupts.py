@@ -25,12 +25,13 @@ def _record(signum, frame):
     raise KeyboardInterrupt
 
 
-def _raise_pending() -> None:
-    """Raise the Ctrl-C the flag holds, unless it is the one being handled now (a run keeping what it
-    learned after Ctrl-C may still evaluate: that Ctrl-C has reached it)."""
+def _raise_pending(entering: bool) -> None:
+    """Raise the Ctrl-C the flag holds. On ``entering`` a block, not if it is the one being handled
+    now (a run keeping what it learned after Ctrl-C may still evaluate: that Ctrl-C has reached it);
+    at a block's end always (a second Ctrl-C, swallowed while the first's partial result is made)."""
     if _pending.is_set():
         _pending.clear()
-        if not isinstance(sys.exc_info()[1], KeyboardInterrupt):
+        if not (entering and isinstance(sys.exc_info()[1], KeyboardInterrupt)):
             raise KeyboardInterrupt
 
 
@@ -55,7 +56,7 @@ def interruptible():
         _pending.clear()
         signal.signal(signal.SIGINT, _record)
     else:
-        _raise_pending()
+        _raise_pending(entering=True)
     try:
         yield
     except KeyboardInterrupt:
@@ -69,4 +70,4 @@ def interruptible():
     finally:
         if outer:
             signal.signal(signal.SIGINT, current)
-    _raise_pending()
+    _raise_pending(entering=False)
