@@ -263,10 +263,6 @@ def test_the_shipped_study_on_the_catalogue_runs_on_the_frame(tmp_path, capsys):
 def test_an_optimal_frame_solve_with_no_recipe_to_build_exits_3(tmp_path, monkeypatch, capsys):
     """As on the lumped model (issue 22, item 7): an optimum whose bench steps hold no constraint
     set leaves nothing to build, so the command fails (exit 3) and says why on stderr."""
-    import argparse
-
-    from racketopt.cli.commands import _failed, _out_dir
-    from racketopt.cli.frame_commands import solve_frame_command
     from racketopt.optimize import frame_outputs, frame_solve
 
     record = {"status": "optimal", "ipopt_status": "Solve_Succeeded", "written": ["result.json"],
@@ -274,14 +270,11 @@ def test_an_optimal_frame_solve_with_no_recipe_to_build_exits_3(tmp_path, monkey
     monkeypatch.setattr(frame_solve, "solve_frame", lambda cfg, space: None)
     monkeypatch.setattr(frame_outputs, "write_frame_solve", lambda cfg, result, out, explain=None: record)
     monkeypatch.setattr(frame_outputs, "frame_solve_lines", lambda rec: ["NO RECIPE TO BUILD: ..."])
-    import racketopt as ro
-
-    cfg = ro.load_config(ROOT / "configs" / "frame_worst_vibration_pure_drive.yaml")
-    args = argparse.Namespace(report=False, out=str(tmp_path / "out"))
-    assert solve_frame_command(cfg, args, _out_dir, _failed) == 3
+    argv = ["solve", str(ROOT / "configs" / "frame_worst_vibration_pure_drive.yaml"), "--out", str(tmp_path / "out")]
+    assert main(argv) == 3
     assert "no recipe to build: no 0.5 g step holds swingweight_kgcm2" in capsys.readouterr().err
     record["recipe"]["usable"] = True
-    assert solve_frame_command(cfg, args, _out_dir, _failed) == 0
+    assert main(argv) == 0
 
 
 

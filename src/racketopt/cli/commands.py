@@ -1,7 +1,8 @@
 """The command table of ``racketopt``: each command's arguments, help and handler.
 
 Each handler is a few lines over the public API: it loads the input (which validates it),
-calls the computation, and prints what it wrote. Errors are raised, not printed: the entry
+calls the computation through the config's model family (:func:`racketopt.families.family_of`:
+no handler asks which model a config runs on), and prints what it wrote. Errors are raised, not printed: the entry
 point (:func:`racketopt.cli.entry.main`) turns them into one line and an exit code.
 """
 
@@ -12,13 +13,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-import numpy as np
 
 from ..io.files import check_output_folder
 from ..io.lock import run_lock
-from ..errors import (EXIT_OK, EXIT_SOLVER, EXIT_UNEXPECTED, BadInput, ConfigError, Interrupted, ParameterError,
-                      error_line,
-                      printable)
+from ..errors import EXIT_OK, EXIT_SOLVER, EXIT_UNEXPECTED, BadInput, ConfigError, Interrupted, error_line
 from ..units import fmt
 from .match_command import setup_match
 
@@ -63,53 +61,24 @@ def _failed(reason: str) -> int:
 
 
 def _impact_point(cfg, args) -> float:
-    """The impact point: ``--p`` [m on the rod], or ``--from-tip-cm`` on a racket; for the frame, m from the butt."""
+    """The impact point of ``--p`` or ``--from-tip-cm`` in the model's coordinate (:meth:`Family.impact_point`)."""
+    from ..families import family_of
+
     tip_cm = getattr(args, "from_tip_cm", None)
     if tip_cm is not None and getattr(args, "p", None) is not None:
         raise BadInput(f"{cfg.source}: give --p or --from-tip-cm, not both")
-    if cfg.kind == "frame":
-        if getattr(args, "p", None) is not None:
-            raise BadInput(f"{cfg.source}: --p: the frame model places the impact by --from-tip-cm")
-        from ..analysis.frame_study import impact_from_butt
-        length = cfg.racket.geometry.length
-        cm = (length - impact_from_butt(cfg)) * 100 if tip_cm is None else tip_cm  # else the config's point
-        if not (np.isfinite(cm) and 0 <= cm <= length * 100):
-            raise BadInput(f"{cfg.source}: --from-tip-cm: {cm!r} is not on the frame (0 to {length * 100:.1f} cm)")
-        return length - cm / 100
-    if tip_cm is not None:
-        if cfg.racket is None:
-            raise BadInput(f"{cfg.source}: --from-tip-cm needs a racket section (the model's p is in m on the rod)")
-        g = cfg.racket.geometry
-        if not np.isfinite(tip_cm):
-            raise BadInput(f"{cfg.source}: --from-tip-cm: {tip_cm!r} is not a number")
-        try:
-            return cfg.params.check_impact_point(float(g.p_of(g.length - tip_cm / 100)), "--from-tip-cm")
-        except ParameterError as exc:
-            raise BadInput(f"{cfg.source}: --from-tip-cm {tip_cm:g}: {str(exc).partition(': ')[2]}") from None
-    if getattr(args, "p", None) is None:
-        return cfg.p
-    try:
-        return cfg.params.check_impact_point(args.p, "--p")
-    except ParameterError as exc:
-        raise BadInput(f"{cfg.source}: {exc}") from None
+    return family_of(cfg).impact_point(getattr(args, "p", None), tip_cm)
 
 
 def _load(path, args=None):
-    """The config of ``path``, with the command line's ``--model`` and ``--v0`` applied (checked as config values).
-    Every command takes either model (docs/frame.md, section 7)."""
+    """The config of ``path``, with the command line's ``--model`` and ``--v0`` applied (checked as config values)
+    and its model's own checks passed (:meth:`racketopt.families.Family.check`). Every command takes either model
+    (docs/frame.md, section 7)."""
     from ..config import load
+    from ..families import family_of
 
-    return _frame_checks(_apply_flags(load(path), args))
-
-
-def _frame_checks(cfg):
-    """``cfg``; a frame config's strung face must lie above the hand (a sweep starts at its bottom): exit 2."""
-    if cfg.kind == "frame":
-        from ..analysis.frame_study import strung_face
-        from ..model.frame.hand import GRIP_END
-        if strung_face(cfg)[0] < GRIP_END:
-            raise BadInput(f"{cfg.source}: racket.head_size_in2: a {cfg.racket.head_size_in2:g} in^2 head reaches "
-                           f"below the hand, {GRIP_END * 100:g} cm from the butt: a smaller head, a longer frame")
+    cfg = _apply_flags(load(path), args)
+    family_of(cfg)
     return cfg
 
 
@@ -133,14 +102,13 @@ def cmd_validate(args) -> int:
     """What a run checks before its work, without the work: the config, and a design problem's hits
     placed on its racket (as ``solve`` and ``pareto`` do first)."""
     from ..config.frame_section import kind_reason
+    from ..families import family_of
     from ..optimize.robust import check_robust
 
     cfg = _load(args.config, args)
     check_robust(cfg)
     why = kind_reason(cfg.raw, cfg.kind, cfg.racket is not None and cfg.racket.spec is not None)
-    parts = [f"{cfg.source}: ok", f"{cfg.kind} model ({why})"]
-    parts += [f"{cfg.spec.formulation} formulation", f"{cfg.spec.contact} contact"] if cfg.kind == "lumped" \
-        else [f"racket {cfg.frame.hand}"]
+    parts = [f"{cfg.source}: ok", f"{cfg.kind} model ({why})", *family_of(cfg).describe()]
     if cfg.design is not None:
         d = cfg.design
         parts.append(f"design problem {d.objective.name} over {', '.join(v.name for v in d.variables)}")
@@ -149,84 +117,48 @@ def cmd_validate(args) -> int:
 
 
 def cmd_simulate(args) -> int:
-    from ..analysis.outputs import simulation_lines, write_simulation
+    from ..families import family_of
 
     cfg = _load(args.config, args)
     p = _impact_point(cfg, args)
     out = _out_dir(args, cfg.name, "simulate", FILES["simulate"])
     with run_lock(out):
-        if cfg.kind == "frame":
-            from ..analysis.frame_outputs import frame_simulation_lines, write_frame_simulation
-            lines = frame_simulation_lines(write_frame_simulation(cfg, p, out))
-        else:
-            lines = simulation_lines(cfg, write_simulation(cfg, p, out))
+        lines = family_of(cfg).simulate(p, out)
     print("\n".join(lines))
     print(f"wrote {out}/timeseries.csv, summary.json, impact.png")
     return EXIT_OK
 
 
 def cmd_sweep(args) -> int:
-    from ..analysis.outputs import sweep_lines, write_sweep
+    from ..families import family_of
 
     cfg = _load(args.config, args)
     out = _out_dir(args, cfg.name, "sweep", FILES["sweep"])
     with run_lock(out):
-        if cfg.kind == "frame":
-            from ..analysis.frame_outputs import frame_sweep_lines, write_frame_sweep
-            print("\n".join(frame_sweep_lines(write_frame_sweep(cfg, out))))
-            print(f"wrote {out}/sweep.csv, summary.json, sweet_spots.png")
-            return EXIT_OK
-        spots = write_sweep(cfg, out)
-    print("\n".join(sweep_lines(spots, cfg)))
-    print(f"wrote {out}/sweep.csv, summary.json, sweep.png, sweet_spots.png")
+        lines, files = family_of(cfg).sweep(out)
+    print("\n".join(lines))
+    print(f"wrote {out}/{', '.join(files)}")
     return EXIT_OK
 
 
 def cmd_modes(args) -> int:
-    from ..analysis.modal import modes
-    from ..analysis.specsheet import from_tip_text
+    from ..families import family_of
 
     cfg = _load(args.config, args)
-    if cfg.kind == "frame":
-        from .frame_commands import frame_modes_command
-        return frame_modes_command(cfg, args)
-    if args.out is not None:
-        raise BadInput(f"{cfg.source}: --out: only the frame model draws its modes (modes.png)")
-    from ..analysis.modal import free_racket_frequencies
-    from ..units import FREQUENCY_NAMES
-
-    p = _impact_point(cfg, args)
-    m = modes(cfg.params, p, cfg.spec)
-    print(f"modes at p = {p:+.4f} m ({from_tip_text(cfg, p)}{cfg.spec.formulation} formulation, "
-          f"{FREQUENCY_NAMES['ball']})")
-    print(m.table())
-    if cfg.racket is not None:
-        g = cfg.racket.geometry
-        print("node(s) in cm from the tip: " + "; ".join(
-            f"mode {i + 1}: " + (", ".join(f"{g.from_tip(r) * 100:.1f}" for r in nodes) if len(nodes) else "none on rod")
-            for i, nodes in enumerate(m.nodes)))
-    for which, hand in (("free", False), ("hand", True)):  # the frame without the ball, as `spec` names it
-        f = free_racket_frequencies(cfg.params, cfg.spec, hand=hand)
-        listed = ", ".join(f"mode {i + 1} {x:.1f} Hz" for i, x in enumerate(f))
-        print(f"{FREQUENCY_NAMES[which]} (ball gone): {listed or 'no vibration mode'}")
+    print("\n".join(family_of(cfg).modes(args.p, args.out)))
     return EXIT_OK
 
 
 def cmd_spec(args) -> int:
     import json
 
-    from ..analysis.specsheet import spec_sheet, spec_sheet_lines
+    from ..families import family_of
 
     cfg = _load(args.config, args)
-    if cfg.kind == "frame":
-        from ..analysis.frame_outputs import frame_spec, frame_spec_lines
-        spec = frame_spec(cfg)
-        print(json.dumps(spec, indent=2, allow_nan=False) if args.json else "\n".join(frame_spec_lines(spec)))
-        return EXIT_OK
-    view = spec_sheet(cfg)
-    print(json.dumps(view.as_json(), indent=2, allow_nan=False) if args.json else "\n".join(spec_sheet_lines(view)))
-    if view.failure:  # as sweep: the sheet is printed, the sweet spots could not be computed
-        print(f"racketopt: failed: {printable(view.failure)}", file=sys.stderr)
+    sheet, lines, failure = family_of(cfg).spec()
+    print(json.dumps(sheet, indent=2, allow_nan=False) if args.json else "\n".join(lines))
+    if failure:  # as sweep: the sheet is printed, the sweet spots could not be computed
+        print(f"racketopt: failed: {failure}", file=sys.stderr)
         return EXIT_SOLVER
     return EXIT_OK
 
@@ -262,43 +194,30 @@ def cmd_compare(args) -> int:
 
 
 def cmd_solve(args) -> int:
-    from ..optimize import solve_and_write
+    """Exit codes: 0 optimal with a recipe to build, 3 otherwise (the files say why), 2 bad input."""
+    from ..families import family_of
 
     cfg = _load(args.config, args)
-    if cfg.kind == "frame":
-        from .frame_commands import solve_frame_command
-        return solve_frame_command(cfg, args, _out_dir, _failed)
-    if cfg.design is None:
-        raise BadInput(f"{cfg.source}: design: a solve needs a design section (variables, objective)")
-    if args.report:
-        from ..report.target import check_reportable
+    return _run_plan(family_of(cfg).solve_plan(args.report), args, cfg.name)
 
-        check_reportable(cfg)
-    out = _out_dir(args, cfg.name, files=FILES["solve"] + (FILES["report"] if args.report else ()))
+
+def _run_plan(plan, args, name: str, out=None) -> int:
+    """A checked plan run in its output folder (``out``, else ``--out`` or ``results/<name>``): exit 0, or 3 and why."""
+    out = out if out is not None else _out_dir(args, name, files=plan.files)
     with run_lock(out):
-        from ..customise.match import explain_design
-
-        result = solve_and_write(cfg, out, explain=explain_design)
-        if args.report:
-            from ..report import write_report
-
-            write_report(cfg, out, result=result)
-            print(f"wrote {out}/report.html, report.md, sensitivity.csv")
-    if result.status != "optimal":
-        return _failed(f"solve {result.status}: {result.message}")
-    if result.no_recipe:  # an optimum on the continuous variables, but no step of the bench's holds it
-        return _failed(f"solve optimal, but there is no recipe to build: {result.no_recipe}")
-    return EXIT_OK
+        failure = plan.run(out, print)
+    return _failed(failure) if failure else EXIT_OK
 
 
 def cmd_pareto(args) -> int:
-    from .pareto_command import front_job, pareto_and_write
+    from ..families import family_of
+    from .pareto_command import pareto_and_write
 
     cfg = _load(args.config, args)
     if cfg.pareto is None:
         raise BadInput(f"{cfg.source}: pareto: the front needs a pareto section (bound, from, to, points; "
                        "levels: a second bound for three objectives) beside the design problem")
-    job = front_job(cfg)  # a frame's bad bounds refused here, before any work
+    job = family_of(cfg).front_job()  # a frame's bad bounds refused here, before any work
     out = _out_dir(args, cfg.name, "pareto", FILES["pareto"])
     with run_lock(out):
         front = pareto_and_write(cfg, out, job=job)
@@ -315,23 +234,17 @@ def cmd_match(args) -> int:
 
 
 def cmd_report(args) -> int:
-    from ..report import load_target, write_report
+    from ..families import family_of
+    from ..report import load_target
 
     target = load_target(args.target)
-    cfg = _frame_checks(target.cfg)
-    files = FILES["report"] + (("report_frame_sensitivity.png",) if cfg.kind == "frame" else ())
-    out = check_output_folder(args.out, files=files) if getattr(args, "out", None) is not None else \
-        check_output_folder(target.out, "output folder", files)
+    family = family_of(target.cfg)
+    plan = family.report_plan(target.stored)
+    out = check_output_folder(args.out, files=plan.files) if getattr(args, "out", None) is not None else \
+        check_output_folder(target.out, "output folder", plan.files)
     what = "the solved design in" if target.stored is not None else "the baseline of"
-    with run_lock(out):
-        print(f"sensitivity report of {what} {args.target}" + (" (frame model)" if cfg.kind == "frame" else ""))
-        if cfg.kind == "frame":
-            from ..report.frame_report import write_frame_report
-            path = write_frame_report(cfg, out, record=target.stored, log=lambda m: print(f"  {m}"))
-        else:
-            path = write_report(cfg, out, stored=target.stored, log=lambda m: print(f"  {m}"))
-    print(f"wrote {path.parent}/report.html, report.md, sensitivity.csv and the figures report_*.png")
-    return EXIT_OK
+    print(f"sensitivity report of {what} {args.target} ({family.model_name})")
+    return _run_plan(plan, args, target.cfg.name, out=out)
 
 
 def cmd_batch(args) -> int:
@@ -375,13 +288,10 @@ def cmd_fit(args) -> int:
     ``model.kind: frame`` fits the frame (:func:`racketopt.calibrate.frame_fit.fit_frame`, docs/frame.md)."""
     from ..calibrate import load_measurements
 
+    from ..families import fitting_of
+
     ms = load_measurements(args.measurements)
-    if ms.kind == "frame":  # model.kind: frame in the measurement file: the frame's own fit, the same files
-        from ..calibrate.frame_fit import fit_frame as fit
-        from ..calibrate.frame_outputs import frame_summary_table as summary_table
-        from ..calibrate.frame_outputs import write_frame_outputs as write_outputs
-    else:
-        from ..calibrate import fit, summary_table, write_outputs
+    fit, summary_table, write_outputs = fitting_of(ms.kind)  # model.kind: frame: the frame's own fit, the same files
     out = _out_dir(args, ms.name, "fit", FILES["fit"])
     with run_lock(out):
         print(f"fitting {', '.join(fp.name for fp in ms.parameters)} to {ms.n_data} measured values of "
