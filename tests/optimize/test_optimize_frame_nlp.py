@@ -39,6 +39,26 @@ def test_reduced_basis_vibration_is_the_frames_at_the_baseline(space):
     assert np.allclose(np.sqrt(q / space.base.setup.window), exact, rtol=1e-2)
 
 
+def test_the_nlp_s_adams_steps_give_the_integrals_and_gradient_of_bdf_newton(space, monkeypatch):
+    """The NLP's CVODES method (Adams, fixed-point iteration: a speed choice) changes nothing IPOPT sees
+    beyond the integration's tolerance: values and Jacobian as with BDF and Newton iteration."""
+    from racketopt.optimize import frame_nlp
+
+    assert frame_nlp.NLP_METHOD["linear_multistep_method"] == "adams"
+    z = ca.MX.sym("z", 3)
+    z0 = np.array([1.1, space.baseline.ends, 50.0])
+
+    def integrals(s):
+        q = s.vibration_integrals(z, 25.0)
+        return [np.array(v) for v in ca.Function("f", [z], [q, ca.jacobian(q, z)])(z0)]
+
+    adams = integrals(space)
+    monkeypatch.setattr(frame_nlp, "NLP_METHOD", {})
+    bdf = integrals(FrameSpace(space.base, space.design))
+    assert np.allclose(adams[0], bdf[0], rtol=2e-5, atol=0)
+    assert np.allclose(adams[1], bdf[1], rtol=0, atol=2e-5 * np.abs(bdf[1]).max())
+
+
 def test_gradient_is_the_finite_difference(space):
     z = ca.MX.sym("z", 3)
     q = space.vibration_integrals(z, 25.0)

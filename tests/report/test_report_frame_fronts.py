@@ -37,6 +37,8 @@ def test_the_files_keep_a_failed_point_without_nan(frame_config, tmp_path):
     write_frame_front(front, tmp_path, log=lambda *a: None)
     record = json.loads((tmp_path / "front.json").read_text(), parse_constant=_no_nan)
     assert record["model"] == "frame" and record["provenance"]["model"]["kind"] == "frame"
+    assert record["provenance"]["nlp_settings"]["cvodes_method"] == "adams"
+    assert record["provenance"]["nlp_settings"]["rtol"] == 1e-6
     assert [p["status"] for p in record["points"]] == ["optimal", "failed"]
     assert record["points"][1]["worst_vibration_ms"] is None and record["points"][1]["ra"] is None
     assert record["objective"]["zone_from_tip_cm"] == [12.0, 22.0]

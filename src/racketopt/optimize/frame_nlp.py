@@ -37,6 +37,21 @@ from ..model.frame.template import RA_CALIBRATION, RA_LOAD, RA_SUPPORTS, SWING_A
 BASIS_MODES = 8
 #: CVODES' tolerances inside the NLP (the verification uses the config's).
 NLP_RTOL, NLP_ATOL = 1e-6, 1e-9
+#: CVODES' method inside the NLP: Adams-Moulton with fixed-point ("functional") iteration, the
+#: SUNDIALS guide's choice for a non-stiff system, which the reduced impact is at these tolerances
+#: (its steps are set by accuracy on the top basis mode, not by stability). Against the default BDF
+#: with Newton iteration (benchmarks/README.md, run 7): one evaluation of the zone's integrals and their
+#: Jacobian 1.33 -> 0.89 s, equal to 2.5e-7 (relative) and 9e-7 of the Jacobian's largest entry; the
+#: shipped frame solve 20.0 -> 15.1 s, the same 12 IPOPT iterations and optimum to 1e-7.
+NLP_METHOD = {"linear_multistep_method": "adams", "nonlinear_solver_iteration": "functional"}
+
+
+def nlp_settings() -> dict:
+    """How the NLP integrates, for a result's provenance: the basis, CVODES' method and tolerances."""
+    return {"basis_bending_modes": BASIS_MODES, "cvodes_method": NLP_METHOD["linear_multistep_method"],
+            "cvodes_iteration": NLP_METHOD["nonlinear_solver_iteration"], "rtol": NLP_RTOL, "atol": NLP_ATOL}
+
+
 REGION_NAMES = ("stiffness_handle", "stiffness_throat", "stiffness_head")
 #: Least line density anywhere, in mean densities (as the template's own check).
 DENSITY_FLOOR = 0.05
@@ -208,7 +223,7 @@ class FrameSpace:
         rhs = ca.vertcat(qd, qdd, vs, (fb - fs) / m_bed, vb, -fb / law.mass)
         vib = ca.dot(row, qd)
         setup = self.base.setup
-        opts = {"abstol": NLP_ATOL, "reltol": NLP_RTOL, "max_num_steps": 200_000,
+        opts = {"abstol": NLP_ATOL, "reltol": NLP_RTOL, "max_num_steps": 200_000, **NLP_METHOD,
                 "disable_internal_warnings": True, "show_eval_warnings": False}
         return ca.integrator("frame_design", "cvodes", {"x": y, "p": p, "ode": rhs, "quad": vib ** 2},
                              0.0, setup.window, opts)
