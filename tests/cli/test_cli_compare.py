@@ -126,3 +126,18 @@ def test_model_frame_needs_every_racket_to_have_a_spec_sheet(tmp_path, capsys):
     fitted.write_text(yaml.safe_dump(data))
     err = refused(["compare", FRAME, fitted, "--model", "frame"], capsys, tmp_path / "out")
     assert str(fitted) in err and "--model" in err
+
+
+def test_the_heading_names_the_hit_flags_or_the_hits_file(tmp_path, capsys, monkeypatch):
+    """The heading said "for the hits of command line" when the hits came from the flags."""
+    from racketopt.analysis import compare
+    from racketopt.errors import BadInput
+
+    def stop(*args, **kwargs):
+        raise BadInput("stopped after the heading")
+
+    monkeypatch.setattr(compare, "compare_rackets", stop)
+    main(["compare", str(FRAME), "--mean-cm", "15", "--out", str(tmp_path / "flags")])
+    assert "comparing 1 racket(s) for the hits of the hit flags\n" in capsys.readouterr().out
+    main(["compare", str(FRAME), "--hits", str(EXAMPLE), "--out", str(tmp_path / "file")])
+    assert f"for the hits of {EXAMPLE}" in capsys.readouterr().out

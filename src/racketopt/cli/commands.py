@@ -183,7 +183,8 @@ def cmd_compare(args) -> int:
     rules = hit_rules(cfgs, hits, args.points)
     out = _out_dir(args, "compare", hits.name, COMPARE_FILES)
     with run_lock(out):
-        print(f"comparing {len(cfgs)} racket(s) for the hits of {hits.source}")
+        given = "the hit flags" if hits.source == "command line" else hits.source
+        print(f"comparing {len(cfgs)} racket(s) for the hits of {given}")
         result = compare_rackets(cfgs, hits, args.points, rules=rules, log=lambda m: print(f"  {m}"))
         files = write_compare(result, out)
     print("\n".join(compare_lines(result)))

@@ -6,7 +6,8 @@ cannot both run every case: the second is refused at once, as bad input, naming 
 that holds the folder. The lock is an ``flock`` on an open file: the kernel releases it when
 its process ends, however it ends (even SIGKILL), so a killed run never blocks the next one.
 The file itself stays (removing it while another run opens it would let two runs lock two
-different files), except after a bad input in a folder the run made itself (:func:`run_lock`).
+different files), except in a folder the run made itself and left empty, after a bad input or a
+Ctrl-C (:func:`run_lock`): no folder holding only ``.lock`` is left behind.
 
 Every command that writes an output folder (simulate, sweep, compare, solve, pareto, match,
 report, fit, reproduce, batch) holds this lock while it runs.
@@ -76,8 +77,9 @@ def folder_lock(out: str | Path) -> Iterator[Path]:
 
 @contextlib.contextmanager
 def run_lock(out: str | Path) -> Iterator[Path]:
-    """:func:`folder_lock` for one command's run: a bad input found while it holds the lock, in a
-    folder the run made, leaves no folder behind (bad input writes nothing).
+    """:func:`folder_lock` for one command's run: a bad input found, or a Ctrl-C, while it holds the
+    lock, in a folder the run made and wrote nothing into, leaves no folder behind (bad input writes
+    nothing; an interrupted run keeps what it wrote).
 
     Yields
     ------
@@ -95,11 +97,17 @@ def run_lock(out: str | Path) -> Iterator[Path]:
         with folder_lock(out):
             held = True
             yield out
-    except BAD_INPUT_ERRORS:
+    except (*BAD_INPUT_ERRORS, KeyboardInterrupt):
         if fresh and held:
-            try:
-                (out / LOCK_FILE).unlink()
-                out.rmdir()  # only if the run wrote nothing else
-            except OSError:
-                pass
+            _remove_if_only_lock(out)
         raise
+
+
+def _remove_if_only_lock(out: Path) -> None:
+    """Remove a folder that holds nothing but its lock file (a run that wrote nothing)."""
+    try:
+        if [p.name for p in out.iterdir()] == [LOCK_FILE]:
+            (out / LOCK_FILE).unlink()
+            out.rmdir()
+    except OSError:
+        pass
