@@ -211,7 +211,7 @@ def write_frame_modes_figure(cfg: Config, path) -> Path:
     count = min(3, len(model.modes.frequencies_hz))
     x = np.linspace(0.0, model.sheet.length, 300)
     shapes = [model.modes.at(x)[:, 2 + i] for i in range(count)]
-    nodes = [(model.sheet.length - model.modes.nodes(i + 1)) * 100 for i in range(count)]
+    nodes = [np.sort((model.sheet.length - model.modes.nodes(i + 1)) * 100) for i in range(count)]  # tip first
     title = f"{cfg.name}: bending modes of the free frame"
     return save_figure(frame_modes_figure((model.sheet.length - x) * 100, shapes, model.modes.frequencies_hz[:count],
                                           nodes, title), path)
