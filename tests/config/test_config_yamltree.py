@@ -57,3 +57,27 @@ def test_plain_data_rejects_objects():
     assert plain_data({"a": (1, 2)}, "", "<dict>") == {"a": [1, 2]}
     with pytest.raises(ConfigError, match="not plain data"):
         plain_data({"a": object()}, "", "<dict>")
+
+
+def test_an_unknown_key_close_to_an_allowed_one_gets_a_did_you_mean():
+    from racketopt.config.yamltree import unknown
+
+    assert unknown("tenison_lb", ("tension_lb", "head_size_in2")) == \
+        "unknown key (did you mean tension_lb? allowed: tension_lb, head_size_in2)"
+    assert unknown("colour", ("lower", "upper", "start")) == "unknown key (allowed: lower, upper, start)"
+
+
+@pytest.mark.parametrize("text, key, hint", [
+    ("racket:\n  lenght_cm: 68.6\n", "racket.lenght_cm", "did you mean length_cm?"),
+    ("model:\n  parms: {}\n", "model.parms", "did you mean params?"),
+    ("desing: {}\n", "desing", "did you mean design?"),
+])
+def test_a_config_s_misspelt_key_is_named_with_the_key_it_meant(tmp_path, text, key, hint):
+    """A typo in a config names its line, its key and the key it was probably meant to be."""
+    from racketopt.config import load
+
+    path = tmp_path / "typo.yaml"
+    path.write_text("name: typo\n" + text)
+    with pytest.raises(ConfigError) as e:
+        load(path)
+    assert e.value.key == key and e.value.line == 3 - (text.count("\n") == 1) and hint in str(e.value)

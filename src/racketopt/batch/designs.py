@@ -19,7 +19,7 @@ import numpy as np
 
 from ..config import Config, ConfigError
 from ..config.limits import MAX_CASES
-from ..config.yamltree import Tree, as_numbers, choice, number, section
+from ..config.yamltree import Tree, as_numbers, choice, number, section, unknown
 from .factors import base_value, factor_error, resolve_factor
 
 DESIGN_KINDS = ("grid", "list", "lhs", "centred")
@@ -93,7 +93,7 @@ def _grid_values(tree: Tree, path: str, spec) -> list:
         raise tree.error(path, "give a list of values or a range {from, to, points, scale}")
     for k in spec:
         if k not in ("from", "to", "points", "scale"):
-            raise tree.error(f"{path}.{k}", "unknown key (allowed: from, to, points, scale)")
+            raise tree.error(f"{path}.{k}", unknown(k, ("from", "to", "points", "scale")))
     for k in ("from", "to", "points"):
         if k not in spec:
             raise tree.error(path, f"a range needs from, to and points (missing {k})")
@@ -239,7 +239,7 @@ def parse_design(tree: Tree, base: Config, fixed: dict | None = None
         raise tree.error("design", f"give one design: {', '.join(DESIGN_KINDS)}")
     for k in d:
         if k not in DESIGN_KINDS and k != "centered":
-            raise tree.error(f"design.{k}", f"unknown design (allowed: {', '.join(DESIGN_KINDS)})")
+            raise tree.error(f"design.{k}", unknown(k, DESIGN_KINDS, "design"))
     if len(d) != 1:
         raise tree.error("design", f"give exactly one design ({', '.join(d)} given)")
     written = next(iter(d))

@@ -23,7 +23,7 @@ import yaml
 from ..config import Config, ConfigError, read_text
 from ..config import load as load_config
 from ..config.limits import MAX_THREADS
-from ..config.yamltree import Tree, as_numbers, choice, load_tree, number, safe_name
+from ..config.yamltree import Tree, as_numbers, choice, load_tree, number, safe_name, unknown
 from .designs import parse_design
 from .factors import factor_error, resolve_factor
 from .frame_rules import FRAME_FAMILIES, FRAME_OUTPUTS, frame_case_problem
@@ -234,7 +234,7 @@ def _parse_study(tree: Tree, name: str | None, base_dir: Path, base: Config | No
     data = tree.data
     for k in data:
         if k not in STUDY_KEYS:
-            raise tree.error(k, f"unknown key (allowed: {', '.join(STUDY_KEYS)})")
+            raise tree.error(k, unknown(k, STUDY_KEYS))
     study_name = data.get("name", name)
     if study_name is None:
         raise tree.error("name", "is required: it names the output folder results/<name>")

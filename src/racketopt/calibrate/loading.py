@@ -17,7 +17,7 @@ from ..config.frame_section import KINDS
 from ..config.schema import parse_model
 from ..config.limits import (MAX_FIT_BAND, MAX_FIT_GRID, MAX_FIT_SAMPLES, MAX_ITERATIONS, MAX_MEASURED,
                              MAX_MEASUREMENTS, MAX_STARTS, SIGMA_RELATIVE)
-from ..config.yamltree import Tree, choice, load_tree, number, safe_name
+from ..config.yamltree import Tree, choice, load_tree, number, safe_name, unknown
 from ..units import MEASUREMENTS, OUTPUTS
 from .measurements import (DEFAULT_SHIFT_RANGE, FITTABLE, HESSIANS, IMPACT_KINDS, N_MODES, QUANTITIES,
                            FitParameter, FitSettings, Frequency, ImpactQuantity, MeasurementSet, TimeSeries,
@@ -56,7 +56,7 @@ def _items(tree: Tree, data: dict, key: str) -> list[tuple[str, dict]]:
 def _check_keys(tree: Tree, key: str, item: dict, allowed: tuple[str, ...], required: tuple[str, ...] = ()):
     for k in item:
         if k not in allowed:
-            raise tree.error(f"{key}.{k}", f"unknown key (allowed: {', '.join(allowed)})")
+            raise tree.error(f"{key}.{k}", unknown(k, allowed))
     for k in required:
         if k not in item:
             raise tree.error(key, f"needs {k}")
@@ -403,7 +403,7 @@ def loads_measurements(text: str, source: str = "<string>", base_dir=None, name:
     base_dir = Path(base_dir) if base_dir is not None else Path.cwd()
     for k in tree.data:
         if k not in _TOP:
-            raise tree.error(k, f"unknown key (allowed: {', '.join(_TOP)})")
+            raise tree.error(k, unknown(k, _TOP))
     if tree.data.get("name") is not None:
         set_name = safe_name(tree, tree.data["name"], "name")
     else:  # the file name: it must make a folder name too

@@ -23,7 +23,7 @@ from .params import Params
 from .racket import Racket
 from .spec_quantities import SPEC_QUANTITIES
 from .unit_slips import TENSION_RANGE_LB
-from .yamltree import Tree, bench_number, number, section
+from .yamltree import Tree, bench_number, number, section, unknown
 
 
 def _pair(tree: Tree, key: str, value: Any, lo: float, hi: float,
@@ -33,7 +33,7 @@ def _pair(tree: Tree, key: str, value: Any, lo: float, hi: float,
     if isinstance(value, dict):
         for k in value:
             if k not in ("lower", "upper", "start"):
-                raise tree.error(f"{key}.{k}", "unknown key (allowed: lower, upper, start)")
+                raise tree.error(f"{key}.{k}", unknown(k, ("lower", "upper", "start")))
         value = [value.get("lower"), value.get("upper"), value.get("start")]
     if not isinstance(value, list) or len(value) not in (2, 3) or value[0] is None or value[1] is None:
         raise tree.error(key, "give [lower, upper] or {lower, upper, start}")
@@ -102,7 +102,7 @@ def parse_spec_constraints(tree: Tree, c: dict, racket: Racket | None) -> tuple:
             raise tree.error(key, "give {min: X}, {max: X}, {min: X, max: Y} or {target: X, tolerance: T}")
         for k in value:
             if k not in ("min", "max", "target", "tolerance"):
-                raise tree.error(f"{key}.{k}", "unknown key (allowed: min, max, target, tolerance)")
+                raise tree.error(f"{key}.{k}", unknown(k, ("min", "max", "target", "tolerance")))
         if "target" in value:
             if "min" in value or "max" in value:
                 raise tree.error(key, "give a target or bounds, not both")

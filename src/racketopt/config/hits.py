@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ConfigError
-from .yamltree import Tree, choice, load_tree, number, read_text, safe_name, section
+from .yamltree import Tree, choice, load_tree, number, read_text, safe_name, section, unknown
 
 #: Origins of the positions: the tip, or each racket's face centre.
 ORIGINS = ("tip", "face_centre")
@@ -237,7 +237,7 @@ def parse_hits(tree: Tree, name: str | None = None) -> HitDistribution:
     """A :class:`HitDistribution` from a parsed tree (a hits file's top level)."""
     for k in tree.data:
         if k not in ("name", "description", "hits"):
-            raise tree.error(k, "unknown section (allowed: name, description, hits)")
+            raise tree.error(k, unknown(k, ("name", "description", "hits"), "section"))
     h = section(tree, tree.data, "hits", ("relative_to", "from_tip_cm", "across_cm", "ball_speed"), required=True)
     along = _along(tree, h)
     across = None

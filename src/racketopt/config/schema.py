@@ -29,7 +29,7 @@ from .settings import INTEGRATORS, METHODS, ReportSettings, SimSettings, SweepSe
 from .spot_windows import parse_spot_windows, spot_kind
 from .spec import CONTACTS, FORMULATIONS, ModelSpec
 from . import limits
-from .yamltree import Tree, choice, load_tree, number, plain_data, read_text, safe_name, section
+from .yamltree import Tree, choice, load_tree, number, plain_data, read_text, safe_name, section, unknown
 
 @dataclass(frozen=True)
 class Config:
@@ -109,7 +109,7 @@ def _check_top(tree: Tree):
     allowed = ("name", "description", "model", "racket", "simulation", "sweep", "design", "report", "pareto")
     for k in tree.data:
         if k not in allowed:
-            raise tree.error(k, f"unknown section (allowed: {', '.join(allowed)})")
+            raise tree.error(k, unknown(k, allowed, "section"))
 
 
 def parse_model(tree: Tree):
@@ -236,7 +236,7 @@ def _bounds(tree: Tree, key: str, value: Any) -> tuple[float, float, float | Non
     elif isinstance(value, dict):
         for k in value:
             if k not in ("lower", "upper", "start"):
-                raise tree.error(f"{key}.{k}", "unknown key (allowed: lower, upper, start)")
+                raise tree.error(f"{key}.{k}", unknown(k, ("lower", "upper", "start")))
         if "lower" not in value or "upper" not in value:
             raise tree.error(key, "needs lower and upper")
         lower, upper, start = value["lower"], value["upper"], value.get("start")
@@ -389,7 +389,7 @@ def _parse_constraints(tree: Tree, d: dict, spec: ModelSpec, params: Params, var
             raise tree.error(key, "give {mode: N, min: HZ, max: HZ}")
         for k in item:
             if k not in ("mode", "min", "max"):
-                raise tree.error(f"{key}.{k}", "unknown key (allowed: mode, min, max)")
+                raise tree.error(f"{key}.{k}", unknown(k, ("mode", "min", "max")))
         if "mode" not in item or not ("min" in item or "max" in item):
             raise tree.error(key, "needs mode and min or max")
         mode = number(tree, f"{key}.mode", item["mode"], integer=True, minimum=1)

@@ -9,6 +9,7 @@ Configs, batch studies and measurement files all go through here.
 
 from __future__ import annotations
 
+import difflib
 import math
 import re
 from pathlib import Path
@@ -280,6 +281,14 @@ def _short(value: Any) -> str:
     return shown(value)
 
 
+def unknown(given, allowed, what: str = "key") -> str:
+    """``unknown key (did you mean X? allowed: ...)``: the message for a name not in ``allowed``, with the
+    closest allowed name when one is close (:func:`difflib.get_close_matches`, its ratio at least 0.6)."""
+    names = [str(a) for a in allowed]
+    close = difflib.get_close_matches(str(given), names, n=1, cutoff=0.6)
+    return f"unknown {what} ({f'did you mean {close[0]}? ' if close else ''}allowed: {', '.join(names)})"
+
+
 def section(tree: Tree, data: dict, key: str, allowed: tuple[str, ...], required=False) -> dict:
     """The mapping at ``key`` (its last part looked up in ``data``), with only ``allowed`` keys.
 
@@ -294,7 +303,7 @@ def section(tree: Tree, data: dict, key: str, allowed: tuple[str, ...], required
         raise tree.error(key, f"must be a mapping (got {type(value).__name__})")
     for k in value:
         if k not in allowed:
-            raise tree.error(f"{key}.{k}", f"unknown key (allowed: {', '.join(allowed)})")
+            raise tree.error(f"{key}.{k}", unknown(k, allowed))
     return value
 
 
