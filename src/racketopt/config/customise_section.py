@@ -22,7 +22,7 @@ from .design import RecipeSettings, Variable
 from .params import Params
 from .racket import Racket
 from .spec_quantities import SPEC_QUANTITIES
-from .unit_slips import TENSION_RANGE_LB
+from .unit_slips import TENSION_RANGE_LB, bench_range
 from .yamltree import Tree, bench_number, number, section, unknown
 
 
@@ -82,7 +82,7 @@ def parse_customisation_variables(tree: Tree, raw: dict, racket: Racket | None, 
             raise tree.error(f"design.variables.{TENSION}", "k1 and the string tension cannot both be "
                              "design variables (the tension sets k1)")
         lower, upper, start = _pair(tree, f"design.variables.{TENSION}", raw[TENSION], *TENSION_RANGE_LB,
-                                    "stringing tensions, 30 to 90 lb")
+                                    bench_range(TENSION).limit)
         out.append(Variable(TENSION, lower, upper, start))
     return out
 
