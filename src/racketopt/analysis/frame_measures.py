@@ -110,6 +110,40 @@ def refined_peaks(rows: np.ndarray) -> np.ndarray:
     return np.where(ok, np.maximum(vertex, rows[r, i]), rows[r, i])
 
 
+def peaks_until(t: np.ndarray, rows: np.ndarray, until: np.ndarray) -> np.ndarray:
+    """The largest value of each row over ``t <= until`` (per row; nan: the whole row), a smooth
+    peak inside refined by :func:`refined_peaks`' parabola and the end of the span at ``until``
+    itself, linearly interpolated between its two samples.
+
+    A peak cut off by the end of the span is the value at the end, not the sample before it, nor
+    the vertex of a parabola through a sample past the end: either moves in steps of the sample
+    grid as ``until`` moves, and the parabola through a masked zero overshoots by up to
+    ``mid² / (8 (2 mid - left))`` (12 % of a rising row), the staircase the shock curve had
+    beyond the centre of percussion.
+    """
+    rows = np.asarray(rows, dtype=float)
+    n = rows.shape[1]
+    end = np.where(np.isfinite(until), until, np.inf)
+    last = np.clip(np.searchsorted(t, end, side="right") - 1, 0, n - 1)        # last sample inside
+    inside = np.arange(n)[None, :] <= last[:, None]
+    masked = np.where(inside, rows, -np.inf)
+    r = np.arange(rows.shape[0])
+    i = np.argmax(masked, axis=1)
+    j = np.clip(i, 1, n - 2)
+    left, mid, right = rows[r, j - 1], rows[r, j], rows[r, j + 1]
+    curvature = left - 2 * mid + right
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vertex = mid - (right - left) ** 2 / (8 * curvature)
+    interior = (i > 0) & (i < last) & (curvature < 0) & np.isfinite(vertex)   # both neighbours inside
+    peak = np.where(interior, np.maximum(vertex, rows[r, i]), rows[r, i])
+    cut = last < n - 1                                                            # the span ends between samples
+    k = np.minimum(last + 1, n - 1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w = np.where(cut, (end - t[last]) / (t[k] - t[last]), 0.0)
+    at_end = rows[r, last] + np.clip(w, 0.0, 1.0) * (rows[r, k] - rows[r, last])
+    return np.where(cut, np.maximum(peak, at_end), peak)
+
+
 def measures(runs: FrameRuns) -> ImpactMeasures:
     """The three measures (and contact time, peak force) of every run."""
     o = runs.outputs
@@ -117,8 +151,7 @@ def measures(runs: FrameRuns) -> ImpactMeasures:
     tc = release_times(t, o["release_function"])
     released = np.isfinite(tc)
     vib = np.sqrt(np.trapezoid(o["handle_vibration"] ** 2, t, axis=1) / (t[-1] - t[0]))
-    during = t[None, :] <= np.where(released, tc, t[-1])[:, None]
-    shock = refined_peaks(np.abs(o["hand_rigid_acceleration"]) * during)
+    shock = peaks_until(t, np.abs(o["hand_rigid_acceleration"]), tc)             # over the contact
     e_a = -o["ball_velocity"][:, -1] / runs.v0
     e_a = np.where(released, e_a, np.nan)
     return ImpactMeasures(runs.positions, vib, shock, e_a, tc, o["contact_force"].max(axis=1), released)
