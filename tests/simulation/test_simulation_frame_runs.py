@@ -136,3 +136,27 @@ def test_a_ball_speed_per_point_gives_each_point_its_own_run(frame_pure_drive):
         for name in ("vibration", "shock", "e_apparent", "contact_time"):
             assert getattr(m, name)[i] == pytest.approx(getattr(one, name)[0], rel=1e-6), name
     assert m.e_apparent[1] != pytest.approx(m.e_apparent[2], rel=1e-3)  # the ball law is not linear in v0
+
+
+def test_above_25_m_s_the_linear_solution_takes_over_and_agrees_with_cvodes_to_the_end(frame_pure_drive,
+                                                                                     monkeypatch):
+    """At 30 m/s the bed's cubic term carries 2-3 % of its force when the ball has left, mid-face: the
+    exact linear solution takes over there (under the 2 % of earlier runs, CVODES ran those points to
+    the end at three times the cost), and the measures are CVODES's to the end within the model's own
+    error (the vibration point by point within 1e-3; the modal truncation's is 4e-3)."""
+    from racketopt.analysis.frame_measures import measures
+    xs = frame_pure_drive.sheet.length - np.linspace(0.10, 0.25, 7)
+    runs = run_frame(frame_pure_drive, xs, 30.0, keep_states=True)
+    switch = int(np.ceil(frame_runs.CONTACT_WINDOW / (runs.t[1] - runs.t[0])))
+    phi = frame_pure_drive.impact_modes.at(xs).T
+    share = frame_runs._linear_share(frame_pure_drive, runs.states[:, :, switch], phi)
+    assert np.any(share > 0.02) and np.all(share < frame_runs.LINEAR_TOLERANCE)
+    assert not np.any(runs.integrated)
+    split = measures(runs)
+    monkeypatch.setattr(frame_runs, "CONTACT_WINDOW", 1.0)
+    frame_runs._runner.cache_clear()
+    whole = measures(run_frame(frame_pure_drive, xs, 30.0))
+    frame_runs._runner.cache_clear()
+    assert np.allclose(split.vibration, whole.vibration, rtol=1e-3, atol=0)
+    for name in ("shock", "e_apparent", "contact_time"):
+        assert np.allclose(getattr(split, name), getattr(whole, name), rtol=1e-9, atol=0), name

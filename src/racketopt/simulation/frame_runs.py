@@ -31,7 +31,12 @@ CHUNK = 81
 #: ball still on the strings then is integrated by CVODES to the end).
 CONTACT_WINDOW = 0.006
 #: The largest share of the bed's force the cubic term may have when the linear solution takes over.
-LINEAR_TOLERANCE = 2e-2
+#: The error it makes is that of the measures, checked against CVODES over the whole window (3 catalogue
+#: frames x 15-40 m/s x 41 points, benchmarks/README.md run 7): the vibration within 2.2e-4 point by
+#: point where the share was 2-3 %, and at most 2e-3 anywhere (not where the share was largest), below the
+#: modal truncation's 4e-3; shock, e_A and contact time are the contact phase's, untouched. At 2 %
+#: (until run 7) up to 15 of 81 points just above 25 m/s (shares 2.0-2.3 %) took CVODES to the end.
+LINEAR_TOLERANCE = 5e-2
 
 
 @dataclass(frozen=True)
