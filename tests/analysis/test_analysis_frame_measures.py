@@ -80,3 +80,19 @@ def test_the_shock_curve_toward_the_throat_has_no_staircase(frame_pure_drive):
     first, second = np.diff(shock), np.diff(shock, 2)
     assert np.all(first > 0)                                          # rising toward the throat
     assert np.max(np.abs(second)) < 0.15 * np.mean(np.abs(first))
+
+
+def test_a_peak_on_the_last_sample_before_the_release_is_refined_when_it_lies_before_it():
+    """A peak between the last sample inside and the release is the parabola's vertex (as inside; the
+    sample alone missed it by up to 2e-5); one beyond the release is the value at the release."""
+    from racketopt.analysis.frame_measures import peaks_until
+
+    t = np.arange(0, 0.004, 2e-5)
+    peak_at = 0.0020013                                         # just after a sample
+    row = np.cos(2 * np.pi * 160 * (t - peak_at))
+    until = peak_at + np.linspace(-4e-5, 4e-5, 161)            # the release on either side of the peak
+    got = peaks_until(t, np.repeat(row[None, :], until.size, axis=0), until)
+    exact = np.where(until >= peak_at, 1.0, np.cos(2 * np.pi * 160 * (until - peak_at)))
+    after = until >= peak_at
+    assert np.max(np.abs(got[after] - 1.0)) < 1e-8                    # the vertex: (omega dt)^4 small
+    assert np.max(np.abs(got[~after] - exact[~after])) < 1e-4         # the chord at the release: (omega dt)^2 / 8

@@ -87,3 +87,28 @@ def test_the_check_finds_a_branch_on_the_model(tmp_path):
     module = tmp_path / "handler.py"
     module.write_text("def cmd(cfg):\n    if cfg.kind == 'frame':\n        return 1\n")
     assert _kind_comparisons(module) == ["cfg.kind == 'frame'"]
+
+
+def test_the_frame_s_modes_table_is_printed_before_its_figure_is_drawn(tmp_path, capsys):
+    """The table first, then modes.png: a folder another run holds still leaves the table on the screen."""
+    from racketopt.cli import main
+    from racketopt.io.lock import folder_lock
+
+    out = tmp_path / "held"
+    with folder_lock(out):
+        assert main(["modes", str(PURE_DRIVE), "--out", str(out)]) == 2
+    printed = capsys.readouterr()
+    assert "nodes [cm from the tip]" in printed.out and "in use by another run" in printed.err
+    assert not (out / "modes.png").exists()
+
+
+def test_a_report_s_heading_waits_for_its_folder(tmp_path, capsys):
+    """A report into a folder another run holds prints no heading, only the refusal."""
+    from racketopt.cli import main
+    from racketopt.io.lock import folder_lock
+
+    out = tmp_path / "held"
+    with folder_lock(out):
+        assert main(["report", str(PAPER), "--out", str(out)]) == 2
+    printed = capsys.readouterr()
+    assert "sensitivity report of" not in printed.out and "in use by another run" in printed.err

@@ -43,3 +43,59 @@ def test_a_run_that_ends_keeps_its_lock_file(tmp_path):
     with run_lock(out):
         (out / "result.json").write_text("{}")
     assert (out / LOCK_FILE).exists()
+
+
+def test_the_parents_a_stopped_run_made_go_too_but_not_the_others(tmp_path):
+    """results/compare/flags of a fresh checkout: a Ctrl-C leaves neither flags nor compare (nor results)."""
+    kept = tmp_path / "results"
+    kept.mkdir()
+    (kept / "other").mkdir()
+    out = kept / "compare" / "flags"
+    with pytest.raises(KeyboardInterrupt):
+        with run_lock(out):
+            raise KeyboardInterrupt
+    assert sorted(p.name for p in kept.iterdir()) == ["other"]
+
+
+def test_the_folder_is_removed_while_its_lock_is_held(tmp_path, monkeypatch):
+    """Removed after the lock was released, a second run could lock the old file and a third a new one."""
+    from racketopt.errors import ConfigError
+    from racketopt.io import lock
+
+    real, seen = lock._remove_if_only_lock, []
+
+    def check_then_remove(made):
+        with pytest.raises(ConfigError, match="in use by another run"):
+            with lock.folder_lock(made[0]):
+                pass
+        seen.append(made)
+        real(made)
+
+    monkeypatch.setattr(lock, "_remove_if_only_lock", check_then_remove)
+    out = tmp_path / "new"
+    with pytest.raises(KeyboardInterrupt):
+        with run_lock(out):
+            raise KeyboardInterrupt
+    assert seen and not out.exists()
+
+
+def test_a_lock_file_removed_while_it_was_being_locked_is_locked_again(tmp_path, monkeypatch):
+    """The file locked must still be the one at .lock: else the lock is taken again on the new one."""
+    from racketopt.io import lock
+
+    out = tmp_path / "run"
+    out.mkdir()
+    real_flock, calls = lock.fcntl.flock, []
+
+    def flock_then_replace(fd, op):
+        real_flock(fd, op)
+        if not calls:                                  # another run removes the file just after our lock
+            (out / LOCK_FILE).unlink()
+            (out / LOCK_FILE).write_text("")
+        calls.append(fd)
+
+    monkeypatch.setattr(lock.fcntl, "flock", flock_then_replace)
+    with lock.folder_lock(out) as path:
+        assert len(calls) == 2
+        assert (out / LOCK_FILE).read_text().split()[0] == str(__import__("os").getpid())
+    assert path == out / LOCK_FILE

@@ -52,9 +52,20 @@ def test_the_nlp_s_adams_steps_give_the_integrals_and_gradient_of_bdf_newton(spa
         q = s.vibration_integrals(z, 25.0)
         return [np.array(v) for v in ca.Function("f", [z], [q, ca.jacobian(q, z)])(z0)]
 
+    def linear_setups(s):
+        """CVODES's Newton matrix setups on one impact of the zone: none with fixed-point iteration."""
+        phi = s.modes.at(s.zone()).T
+        x0 = np.zeros(phi.shape[0] * 2 + 4)
+        x0[-1] = 25.0
+        s.integrator(x0=x0, p=np.r_[np.array(s.parameters({})).ravel(), phi[:, 0]])
+        return s.integrator.stats()["nlinsetups"]
+
     adams = integrals(space)
+    assert linear_setups(space) == 0                               # the integrator the NLP calls is Adams'
     monkeypatch.setattr(frame_nlp, "NLP_METHOD", {})
-    bdf = integrals(FrameSpace(space.base, space.design))
+    other = FrameSpace(space.base, space.design)
+    bdf = integrals(other)
+    assert linear_setups(other) > 0
     assert np.allclose(adams[0], bdf[0], rtol=2e-5, atol=0)
     assert np.allclose(adams[1], bdf[1], rtol=0, atol=2e-5 * np.abs(bdf[1]).max())
 

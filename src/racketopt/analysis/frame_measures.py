@@ -116,10 +116,12 @@ def peaks_until(t: np.ndarray, rows: np.ndarray, until: np.ndarray) -> np.ndarra
     itself, linearly interpolated between its two samples.
 
     A peak cut off by the end of the span is the value at the end, not the sample before it, nor
-    the vertex of a parabola through a sample past the end: either moves in steps of the sample
-    grid as ``until`` moves, and the parabola through a masked zero overshoots by up to
-    ``mid² / (8 (2 mid - left))`` (12 % of a rising row), the staircase the shock curve had
-    beyond the centre of percussion.
+    the vertex of a parabola through a zero put in place of the samples past the end: either moves
+    in steps of the sample grid as ``until`` moves, and that parabola overshoots by
+    ``left² / (8 (2 mid - left))`` (up to 12 % of a rising row), the staircase the shock curve had
+    beyond the centre of percussion. A peak on the last sample inside is refined by the parabola
+    through the next sample too, when its vertex lies inside the span; else the span's end is
+    the peak.
     """
     rows = np.asarray(rows, dtype=float)
     n = rows.shape[1]
@@ -134,8 +136,10 @@ def peaks_until(t: np.ndarray, rows: np.ndarray, until: np.ndarray) -> np.ndarra
     curvature = left - 2 * mid + right
     with np.errstate(divide="ignore", invalid="ignore"):
         vertex = mid - (right - left) ** 2 / (8 * curvature)
-    interior = (i > 0) & (i < last) & (curvature < 0) & np.isfinite(vertex)   # both neighbours inside
-    peak = np.where(interior, np.maximum(vertex, rows[r, i]), rows[r, i])
+        shift = (left - right) / (2 * curvature)                                  # the vertex, in samples
+    at = t[j] + shift * np.where(shift >= 0, t[np.minimum(j + 1, n - 1)] - t[j], t[j] - t[j - 1])
+    inside_peak = (i > 0) & (i < n - 1) & (curvature < 0) & np.isfinite(vertex) & (at <= end)
+    peak = np.where(inside_peak, np.maximum(vertex, rows[r, i]), rows[r, i])
     cut = last < n - 1                                                            # the span ends between samples
     k = np.minimum(last + 1, n - 1)
     with np.errstate(divide="ignore", invalid="ignore"):

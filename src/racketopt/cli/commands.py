@@ -145,7 +145,7 @@ def cmd_modes(args) -> int:
     from ..families import family_of
 
     cfg = _load(args.config, args)
-    print("\n".join(family_of(cfg).modes(args.p, args.out)))
+    family_of(cfg).modes(args.p, args.out, print)
     return EXIT_OK
 
 
@@ -202,10 +202,13 @@ def cmd_solve(args) -> int:
     return _run_plan(family_of(cfg).solve_plan(args.report), args, cfg.name)
 
 
-def _run_plan(plan, args, name: str, out=None) -> int:
-    """A checked plan run in its output folder (``out``, else ``--out`` or ``results/<name>``): exit 0, or 3 and why."""
+def _run_plan(plan, args, name: str, out=None, heading: str = "") -> int:
+    """A checked plan run in its output folder (``out``, else ``--out`` or ``results/<name>``), its
+    ``heading`` printed once the folder is locked: exit 0, or 3 and why."""
     out = out if out is not None else _out_dir(args, name, files=plan.files)
     with run_lock(out):
+        if heading:
+            print(heading)
         failure = plan.run(out, print)
     return _failed(failure) if failure else EXIT_OK
 
@@ -244,8 +247,8 @@ def cmd_report(args) -> int:
     out = check_output_folder(args.out, files=plan.files) if getattr(args, "out", None) is not None else \
         check_output_folder(target.out, "output folder", plan.files)
     what = "the solved design in" if target.stored is not None else "the baseline of"
-    print(f"sensitivity report of {what} {args.target} ({family.model_name})")
-    return _run_plan(plan, args, target.cfg.name, out=out)
+    return _run_plan(plan, args, target.cfg.name, out=out,
+                     heading=f"sensitivity report of {what} {args.target} ({family.model_name})")
 
 
 def cmd_batch(args) -> int:

@@ -24,10 +24,12 @@ from ..errors import ParameterError
 from .design import SPOT_KINDS, SpotWindow
 from .params import Params
 from .spec import ModelSpec
-from .yamltree import Tree, choice, number
+from .yamltree import Tree, choice, number, unknown
 
 #: Most sweet-spot windows of one design problem (each adds impact points to the NLP).
 MAX_WINDOWS = 6
+#: The keys of a window: kind, p and within [m], or kind, from_tip_cm and within_cm.
+WINDOW_KEYS = ("kind", "p", "within", "from_tip_cm", "within_cm")
 #: Least part of the rod a window must leave outside it, as a fraction of the rod's length: the
 #: points the window's curve is compared with lie there.
 MIN_OUTSIDE = 0.1
@@ -69,9 +71,8 @@ def parse_spot_windows(tree: Tree, value: Any, spec: ModelSpec, params: Params,
         if not isinstance(item, dict):
             raise tree.error(item_key, "give {kind: vibration|shock|power, p: M, within: M}")
         for k in item:
-            if k not in ("kind", "p", "within", "from_tip_cm", "within_cm"):
-                raise tree.error(f"{item_key}.{k}", "unknown key (allowed: kind, p, within; or kind, from_tip_cm, "
-                                 "within_cm)")
+            if k not in WINDOW_KEYS:
+                raise tree.error(f"{item_key}.{k}", unknown(k, WINDOW_KEYS))
         if set(item) not in ({"kind", "p", "within"}, {"kind", "from_tip_cm", "within_cm"}):
             raise tree.error(item_key, "needs kind, p and within (m), or kind, from_tip_cm and within_cm")
         kind = spot_kind(tree, f"{item_key}.kind", item["kind"], spec)

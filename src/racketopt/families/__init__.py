@@ -8,8 +8,9 @@ flexible frame, docs/frame.md), and the two never import each other (an import-l
 choose by kind themselves is listed in docs/architecture.md.
 
 Every method checks its input before any work and raises :class:`racketopt.errors.BadInput`
-(exit 2); a method that runs the work returns the lines to print, or (a :class:`Plan`'s run) hands them
-to ``say`` as it goes and returns the reason it failed (exit 3) or None.
+(exit 2). ``simulate``, ``sweep`` and ``spec`` return the lines to print; ``modes`` and a
+:class:`Plan`'s run hand them to ``say`` as they go (a table before its figure, a heading before
+the work), and a plan returns the reason it failed (exit 3) or None.
 """
 
 from __future__ import annotations

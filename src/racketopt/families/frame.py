@@ -61,20 +61,20 @@ class FrameFamily:
 
         return frame_sweep_lines(write_frame_sweep(self.cfg, out)), ("sweep.csv", "summary.json", "sweet_spots.png")
 
-    def modes(self, p: float | None, out: str | None) -> list[str]:
-        """The free and hand-held modes, and with ``out`` their shapes (modes.png)."""
+    def modes(self, p: float | None, out: str | None, say) -> None:
+        """The free and hand-held modes, and with ``out`` then their shapes (modes.png)."""
         from ..analysis.frame_outputs import frame_modes_lines, write_frame_modes_figure
 
         cfg = self.cfg
         if p is not None:
             raise BadInput(f"{cfg.source}: --p: the frame's modes (free, and in the hand) take no impact point")
         folder = None if out is None else check_output_folder(out, files=("modes.png",))
-        lines = [f"{cfg.name}: bending modes, free frame and hand-held frame", *frame_modes_lines(cfg)]
+        for line in (f"{cfg.name}: bending modes, free frame and hand-held frame", *frame_modes_lines(cfg)):
+            say(line)
         if folder is not None:
             with run_lock(folder):
                 write_frame_modes_figure(cfg, folder / "modes.png")
-            lines.append(f"wrote {folder}/modes.png")
-        return lines
+            say(f"wrote {folder}/modes.png")
 
     def spec(self) -> tuple[dict, list[str], str | None]:
         from ..analysis.frame_outputs import frame_spec, frame_spec_lines

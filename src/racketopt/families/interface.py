@@ -47,8 +47,9 @@ class Family(Protocol):
     def sweep(self, out: Path) -> tuple[list[str], tuple[str, ...]]:
         """The sweet-spot curve written into ``out``; the lines to print and the files written."""
 
-    def modes(self, p: float | None, out: str | None) -> list[str]:
-        """The natural frequencies (and with ``out``, where the model draws them, the mode shapes)."""
+    def modes(self, p: float | None, out: str | None, say: Callable[[str], None]) -> None:
+        """The natural frequencies told to ``say`` (and with ``out``, where the model draws them, then
+        the mode shapes: the table comes first, whatever happens to the figure)."""
 
     def spec(self) -> tuple[dict, list[str], str | None]:
         """The spec sheet as JSON, as lines, and the reason its sweet spots failed (or None)."""

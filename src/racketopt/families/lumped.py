@@ -63,7 +63,7 @@ class LumpedFamily:
         spots = write_sweep(self.cfg, out)
         return sweep_lines(spots, self.cfg), ("sweep.csv", "summary.json", "sweep.png", "sweet_spots.png")
 
-    def modes(self, p: float | None, out: str | None) -> list[str]:
+    def modes(self, p: float | None, out: str | None, say) -> None:
         """The modes with the ball on the strings at the impact point, the nodes in cm from the tip
         on a racket, and the frequencies of the racket alone, free and in the hand."""
         from ..analysis.modal import free_racket_frequencies, modes
@@ -87,7 +87,8 @@ class LumpedFamily:
             f = free_racket_frequencies(cfg.params, cfg.spec, hand=hand)
             listed = ", ".join(f"mode {i + 1} {x:.1f} Hz" for i, x in enumerate(f))
             lines.append(f"{FREQUENCY_NAMES[which]} (ball gone): {listed or 'no vibration mode'}")
-        return lines
+        for line in lines:
+            say(line)
 
     def spec(self) -> tuple[dict, list[str], str | None]:
         from ..analysis.specsheet import spec_sheet, spec_sheet_lines

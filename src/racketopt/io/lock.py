@@ -56,18 +56,8 @@ def folder_lock(out: str | Path) -> Iterator[Path]:
     """
     out = Path(out)
     path = out / LOCK_FILE
+    fd = _locked(out, path)
     try:
-        out.mkdir(parents=True, exist_ok=True)
-        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
-    except OSError as exc:
-        raise ConfigError(str(out), None, "", f"cannot be written: {exc.strerror or exc}") from None
-    try:
-        if fcntl is not None:
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
-                raise ConfigError(str(out), None, "", f"is in use by another run{_holder(fd)}: wait for it to "
-                                  "end, or give another --out") from None
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"{os.getpid()} {socket.gethostname()}\n".encode(), 0)
         yield path
@@ -75,11 +65,40 @@ def folder_lock(out: str | Path) -> Iterator[Path]:
         os.close(fd)  # releases the lock
 
 
+def _locked(out: Path, path: Path, tries: int = 3) -> int:
+    """An open descriptor of ``path`` that holds its lock, and is still the file at ``path``: a run
+    that removed its folder's lock file (:func:`run_lock`) while this one opened it is tried again."""
+    for _ in range(tries):
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+            fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+        except OSError as exc:
+            raise ConfigError(str(out), None, "", f"cannot be written: {exc.strerror or exc}") from None
+        if fcntl is None:
+            return fd
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = _holder(fd)
+            os.close(fd)
+            raise ConfigError(str(out), None, "", f"is in use by another run{holder}: wait for it to "
+                              "end, or give another --out") from None
+        try:
+            same = os.stat(path).st_ino == os.fstat(fd).st_ino
+        except OSError:
+            same = False
+        if same:
+            return fd
+        os.close(fd)
+    raise ConfigError(str(out), None, "", "its lock file keeps being removed by another run: give another --out")
+
+
 @contextlib.contextmanager
 def run_lock(out: str | Path) -> Iterator[Path]:
     """:func:`folder_lock` for one command's run: a bad input found, or a Ctrl-C, while it holds the
-    lock, in a folder the run made and wrote nothing into, leaves no folder behind (bad input writes
-    nothing; an interrupted run keeps what it wrote).
+    lock, in a folder the run made and wrote nothing into, leaves no folder behind, nor the parents
+    it made for it (bad input writes nothing; an interrupted run keeps what it wrote). The folders
+    are removed while the lock is held.
 
     Yields
     ------
@@ -92,22 +111,24 @@ def run_lock(out: str | Path) -> Iterator[Path]:
         When another run holds the folder (it is not waited for), or the folder cannot be written.
     """
     out = Path(out)
-    fresh, held = not out.exists(), False
-    try:
-        with folder_lock(out):
-            held = True
+    made = [folder for folder in (out, *out.parents) if not folder.exists()]   # deepest first
+    with folder_lock(out):
+        try:
             yield out
-    except (*BAD_INPUT_ERRORS, KeyboardInterrupt):
-        if fresh and held:
-            _remove_if_only_lock(out)
-        raise
+        except (*BAD_INPUT_ERRORS, KeyboardInterrupt):
+            if made:
+                _remove_if_only_lock(made)
+            raise
 
 
-def _remove_if_only_lock(out: Path) -> None:
-    """Remove a folder that holds nothing but its lock file (a run that wrote nothing)."""
+def _remove_if_only_lock(made: list[Path]) -> None:
+    """Remove the folders ``made`` (deepest first) if the deepest holds nothing but its lock file."""
+    out = made[0]
     try:
-        if [p.name for p in out.iterdir()] == [LOCK_FILE]:
-            (out / LOCK_FILE).unlink()
-            out.rmdir()
+        if [p.name for p in out.iterdir()] != [LOCK_FILE]:
+            return
+        (out / LOCK_FILE).unlink()
+        for folder in made:
+            folder.rmdir()           # only empty ones: a parent another run has written into stays
     except OSError:
         pass
