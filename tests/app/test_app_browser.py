@@ -169,6 +169,28 @@ def test_an_invalid_value_shows_the_message_beside_the_knob(page):
     assert _spot(page) == before  # the last good views stay
 
 
+def test_a_long_message_is_shown_whole_and_pushes_the_next_knob_down(page):
+    """A message of several lines (a stiffness the exact solution cannot hold) overflowed its 18 px
+    note onto the knob below: the note grows with its text, and the next slider moves down."""
+    below = page.locator(".knob-k2").first
+    top_before = below.bounding_box()["y"]
+    entry = page.locator(".entry-k1 input")
+    start = entry.input_value()
+    entry.fill("1e30")
+    entry.press("Enter")
+    message = page.locator(".note-k1 .msg")
+    message.wait_for(timeout=30_000)
+    assert "simulation.integrator: exact" in message.inner_text()
+    page.wait_for_timeout(300)
+    box = message.bounding_box()
+    assert box["height"] > 40                                                 # several lines, all of them
+    assert below.bounding_box()["y"] >= box["y"] + box["height"] - 1          # below it, not under it
+    assert below.bounding_box()["y"] > top_before
+    entry.fill(start)                                                         # put the page back
+    entry.press("Enter")
+    message.wait_for(state="detached", timeout=30_000)
+
+
 def test_save_a_config_and_load_it_back(page, tmp_path):
     # a bare name goes to results/<config name>/ of the server's working folder (the repository):
     # the explorer saves nowhere outside it

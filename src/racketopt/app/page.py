@@ -122,7 +122,9 @@ class Entry:
         kind, css = ("spec" if spec else "entry"), key.replace(".", "-")
         self.title, self.refused = title, refused
         self.box = TextInput(title=title, value=value, width=width, name=f"{kind}_{key}", css_classes=[f"{kind}-{css}"])
-        self.note = Div(text="", name=f"note_{kind}_{key}", styles=NOTE, width=330, height=None if spec else 18,
+        # its height follows its text: a message of several lines pushes the next knob down rather than
+        # lying over it (the text changes only when a value is refused or taken again, not on every move)
+        self.note = Div(text="", name=f"note_{kind}_{key}", styles=NOTE, width=330, height=None,
                         css_classes=[f"note-spec-{css}" if spec else f"note-{css}"])
         self.box.on_change("value", lambda _a, _o, new: on_value(new))
 
