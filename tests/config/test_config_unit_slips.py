@@ -48,6 +48,17 @@ def test_balance_in_mm_names_the_frame_length_and_hints_cm():
     assert "mm? give cm" in text and _number(text, "cm") == pytest.approx(330 / 10)
 
 
+def test_balance_in_m_inside_the_frame_but_off_any_racket_hints_cm():
+    """0.33 lies on the frame (0 to 68.58 cm), so no range refuses it; the sheet does (below the grip's
+    mass), and the message says it was probably metres. 3.3 is neither 3.3 m nor 3.3 mm of a racket: no hint."""
+    text = _error(_frame("mass_g: 318, balance_cm: 0.33, swingweight_kgcm2: 320, ra: 71"))
+    assert "racket.spec.balance_cm" in text and "m? give cm" in text
+    assert _number(text, "cm") == pytest.approx(0.33 * 100)
+    assert BALANCES_CM[0] <= 0.33 * 100 <= BALANCES_CM[1]
+    text = _error(_frame("mass_g: 318, balance_cm: 3.3, swingweight_kgcm2: 320, ra: 71"))
+    assert "racket.spec.balance_cm" in text and "give cm" not in text
+
+
 def test_mass_in_kg_hints_g():
     text = _error(_frame("mass_g: 0.318, balance_cm: 33.0, swingweight_kgcm2: 320, ra: 71"))
     assert "kg? give g" in text and _number(text, "g") == pytest.approx(0.318 * 1000)

@@ -17,7 +17,7 @@ from .params import Params
 from .racket import (BALL_STIFFNESS, DETERMINED, IN, POINT, TIP_ENDS, Racket, SpecSheet, check_geometry,
                      default_geometry, frequency_from_ra, params_from_spec)
 from .spec import ModelSpec
-from .unit_slips import RACKET_SWINGWEIGHTS, slip_hint
+from .unit_slips import bench_range, slip_hint
 from .yamltree import Tree, bench_number, choice, number, section
 
 RACKET_KEYS = ("length_cm", "tip_end", "g_from_butt_cm", "grip_from_butt_cm", "hand_from_butt_cm", "head_size_in2",
@@ -85,6 +85,13 @@ def _lead_on(tree: Tree, r: dict, racket: Racket) -> tuple[tuple[str, float], ..
         out.append((name, number(tree, f"{key}.{name}", grams, minimum=0, maximum=MAX_LEAD_G,
                                  limit=f"0 to the most lead at one position, {MAX_LEAD_G:g} g")))
     return tuple(out)
+
+
+def _unit_hint(name: str, sheet: SpecSheet, length: float) -> str:
+    """The unit hint of a spec-sheet number the racket cannot have (a balance of 0.33: m? give cm), or ""."""
+    if name not in ("balance_cm", "swingweight_kgcm2"):
+        return ""
+    return slip_hint(name, getattr(sheet, name, 0.0), *bench_range(name, length * 100).plausible)
 
 
 def _spec_sheet(tree: Tree, r: dict, length: float, tension: float | None, head: float, pattern) -> SpecSheet:
@@ -161,10 +168,9 @@ def parse_racket(tree: Tree, spec: ModelSpec, params: Params, given: set[str]) -
                              "spec sheet or by lumped parameters")
         try:
             params = params_from_spec(sheet, params, geometry, ball)
-        except ParameterError as exc:  # an impossible sheet; a swingweight in kg m^2 gets the unit's hint
-            hint = slip_hint(exc.name, getattr(sheet, exc.name, 0.0), *RACKET_SWINGWEIGHTS) \
-                if exc.name == "swingweight_kgcm2" else ""
-            raise tree.error(f"racket.spec.{exc.name}", str(exc).partition(": ")[2] + hint) from None
+        except ParameterError as exc:  # an impossible sheet; a number in the wrong unit gets the unit's hint
+            raise tree.error(f"racket.spec.{exc.name}", str(exc).partition(": ")[2]
+                             + _unit_hint(exc.name, sheet, length)) from None
     positions = _lead_positions(tree, r, length)
     racket = Racket(geometry, head, pattern[0], pattern[1], tension, sheet, ball, source, positions)
     lead = _lead_on(tree, r, racket)
