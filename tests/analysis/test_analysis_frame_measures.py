@@ -31,10 +31,11 @@ def test_vibration_spot_lies_at_the_node_of_the_first_mode(frame_pure_drive):
 
 
 def test_refined_peak_of_a_sampled_sine_is_its_amplitude():
-    from racketopt.analysis.frame_measures import refined_peaks
+    """Never released (nan): the whole row's peak, refined."""
+    from racketopt.analysis.frame_measures import peaks_until
     t = np.arange(0, 0.004, 2e-5)
     rows = np.array([np.sin(2 * np.pi * 160 * t + phase) * 3.0 for phase in (0.1, 0.7, 1.3)])
-    assert np.allclose(refined_peaks(rows), 3.0, rtol=2e-5)          # the samples alone miss by up to 2e-4
+    assert np.allclose(peaks_until(t, rows, np.full(3, np.nan)), 3.0, rtol=2e-5)  # the samples alone miss by 2e-4
 
 
 def test_a_peak_cut_off_by_the_release_is_the_value_at_the_release():

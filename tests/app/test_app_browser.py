@@ -110,6 +110,19 @@ def _spot(page) -> str:
     return page.locator("#spot").inner_text()
 
 
+def _type(box, text: str) -> None:
+    """Type ``text`` into a box and press Enter, as a user does."""
+    box.fill(text)
+    box.press("Enter")
+
+
+def _message(page, note_css: str):
+    """The message under a box (its note's ``msg`` span), once it has arrived."""
+    note = page.locator(f"{note_css} .msg")
+    note.wait_for(timeout=30_000)
+    return note
+
+
 def _wait_change(page, read, before, timeout=30.0):
     deadline = time.time() + timeout
     while time.time() < deadline:
@@ -161,10 +174,8 @@ def test_moving_a_slider_changes_the_curve_and_the_sweet_spot(page):
 def test_an_invalid_value_shows_the_message_beside_the_knob(page):
     before = _settle(page)
     entry = page.locator(".entry-m2 input")
-    entry.fill("-1")
-    entry.press("Enter")
-    note = page.locator(".note-m2 .msg")
-    note.wait_for(timeout=30_000)
+    _type(entry, "-1")
+    note = _message(page, ".note-m2")
     assert "model.params.m2: must be positive" in note.inner_text()
     assert _spot(page) == before  # the last good views stay
 
@@ -176,18 +187,15 @@ def test_a_long_message_is_shown_whole_and_pushes_the_next_knob_down(page):
     top_before = below.bounding_box()["y"]
     entry = page.locator(".entry-k1 input")
     start = entry.input_value()
-    entry.fill("1e30")
-    entry.press("Enter")
-    message = page.locator(".note-k1 .msg")
-    message.wait_for(timeout=30_000)
+    _type(entry, "1e30")
+    message = _message(page, ".note-k1")
     assert "simulation.integrator: exact" in message.inner_text()
     page.wait_for_timeout(300)
     box = message.bounding_box()
     assert box["height"] > 40                                                 # several lines, all of them
     assert below.bounding_box()["y"] >= box["y"] + box["height"] - 1          # below it, not under it
     assert below.bounding_box()["y"] > top_before
-    entry.fill(start)                                                         # put the page back
-    entry.press("Enter")
+    _type(entry, start)                                                       # put the page back
     message.wait_for(state="detached", timeout=30_000)
 
 
@@ -197,11 +205,9 @@ def test_save_a_config_and_load_it_back(page, tmp_path):
     name = f"browser_saved_{os.getpid()}.yaml"
     target = ROOT / "results" / "min_peak" / name
     target.unlink(missing_ok=True)
-    page.locator(".entry-m2 input").fill("0.15")
-    page.locator(".entry-m2 input").press("Enter")
+    _type(page.locator(".entry-m2 input"), "0.15")
     path_box = page.locator(".save-path input")
-    path_box.fill(name)
-    path_box.press("Enter")
+    _type(path_box, name)
     page.get_by_role("button", name="save as config").click()
     deadline = time.time() + 30
     while time.time() < deadline and not target.exists():
@@ -248,8 +254,7 @@ def test_lead_tape_changes_the_spec_sheet_as_the_parallel_axis_theorem_says(rack
     base_sw, _ = _number(page, "swingweight")
     before = _spot(page)
     entry = page.locator(".entry-lead_g-12_oclock input")
-    entry.fill("5")
-    entry.press("Enter")
+    _type(entry, "5")
     _wait_change(page, lambda: _spot(page), before)
     cfg = ro.load_config(RACKET)
     x = standard_positions(cfg.racket)["12_oclock"].from_butt
@@ -259,9 +264,8 @@ def test_lead_tape_changes_the_spec_sheet_as_the_parallel_axis_theorem_says(rack
     assert _number(page, "lead added")[1] == pytest.approx(5.0)
     # a negative mass is a message beside the knob; the views stay
     settled = _settle(page)
-    entry.fill("-2")
-    entry.press("Enter")
-    page.locator(".note-lead_g-12_oclock .msg").wait_for(timeout=30_000)
+    _type(entry, "-2")
+    _message(page, ".note-lead_g-12_oclock")
     assert "must be 0 to 100 g" in page.locator(".note-lead_g-12_oclock .msg").inner_text()
     assert _spot(page) == settled
     _beside_and_not_applied(page, entry, page.locator(".note-lead_g-12_oclock .msg"),
@@ -272,8 +276,7 @@ def test_lead_tape_changes_the_spec_sheet_as_the_parallel_axis_theorem_says(rack
     name = f"browser_leaded_{os.getpid()}.yaml"
     target = ROOT / "results" / "babolat_pure_drive_2021" / name
     target.unlink(missing_ok=True)
-    page.locator(".save-path input").fill(name)
-    page.locator(".save-path input").press("Enter")
+    _type(page.locator(".save-path input"), name)
     page.get_by_role("button", name="save as config").click()
     deadline = time.time() + 30
     while time.time() < deadline and not target.exists():
@@ -293,14 +296,11 @@ def test_a_bad_spec_sheet_value_shows_its_message_beside_the_box_without_scrolli
     window as the page opens, and the box says it is not applied."""
     page = racket_page
     box = page.locator(".spec-swingweight_kgcm2 input")
-    box.fill("-5")
-    box.press("Enter")
-    note = page.locator(".note-spec-swingweight_kgcm2 .msg")
-    note.wait_for(timeout=30_000)
+    _type(box, "-5")
+    note = _message(page, ".note-spec-swingweight_kgcm2")
     assert "racket.spec.swingweight_kgcm2" in note.inner_text()
     _beside_and_not_applied(page, box, note, page.locator(".spec-swingweight_kgcm2 label"))
-    box.fill("320")
-    box.press("Enter")
+    _type(box, "320")
     note.wait_for(state="detached", timeout=30_000)
     assert "not applied" not in page.locator(".spec-swingweight_kgcm2 label").inner_text()
 
@@ -333,8 +333,7 @@ def test_a_frame_config_s_page_renders_its_figures_and_follows_a_knob(frame_page
     updates = lambda: frame_page.locator("#views-n").text_content()  # noqa: E731 - the page's update counter
     before = updates()
     entry = frame_page.locator(".entry-tension_lb input")
-    entry.fill("40")
-    entry.press("Enter")
+    _type(entry, "40")
     _wait_change(frame_page, updates, before, timeout=60.0)
     assert _number(frame_page, "string tension") == (55.0, 40.0)
     assert frame_page.locator(".note-tension_lb .msg").count() == 0
@@ -346,13 +345,10 @@ def test_a_bad_frame_spec_sheet_value_is_beside_its_box_which_says_it_is_not_app
     page = frame_page
     box = page.locator(".spec-mass_g input")
     good = box.input_value()
-    box.fill("-5")
-    box.press("Enter")
-    note = page.locator(".note-spec-mass_g .msg")
-    note.wait_for(timeout=30_000)
+    _type(box, "-5")
+    note = _message(page, ".note-spec-mass_g")
     assert "racket.spec.mass_g" in note.inner_text() and box.input_value() == "-5"
     _beside_and_not_applied(page, box, note, page.locator(".spec-mass_g label"))
-    box.fill(good)
-    box.press("Enter")
+    _type(box, good)
     note.wait_for(state="detached", timeout=60_000)        # (a CSS query of the document misses Bokeh's shadow DOM)
     assert "not applied" not in page.locator(".spec-mass_g label").inner_text()

@@ -90,30 +90,14 @@ def release_times(t: np.ndarray, release_function: np.ndarray) -> np.ndarray:
     return out
 
 
-def refined_peaks(rows: np.ndarray) -> np.ndarray:
-    """The largest value of each row, refined by the vertex of the parabola through it and its neighbours.
+def peaks_until(t: np.ndarray, rows: np.ndarray, until: np.ndarray) -> np.ndarray:
+    """The largest value of each row over ``t <= until`` (per row; nan: the whole row), a smooth
+    peak inside refined by the vertex of the parabola through its sample and their neighbours, and
+    the end of the span at ``until`` itself, linearly interpolated between its two samples.
 
     Samples of a smooth peak of angular frequency omega every dt miss it by up to
     ``(omega dt)² / 8`` of its height; the vertex by the fourth power (docs/model.md). At an end
     of the row the sample is kept.
-    """
-    rows = np.asarray(rows, dtype=float)
-    i = np.argmax(rows, axis=1)
-    r = np.arange(rows.shape[0])
-    inside = (i > 0) & (i < rows.shape[1] - 1)
-    j = np.clip(i, 1, rows.shape[1] - 2)
-    left, mid, right = rows[r, j - 1], rows[r, j], rows[r, j + 1]
-    curvature = left - 2 * mid + right
-    with np.errstate(divide="ignore", invalid="ignore"):
-        vertex = mid - (right - left) ** 2 / (8 * curvature)
-    ok = inside & (curvature < 0) & np.isfinite(vertex)
-    return np.where(ok, np.maximum(vertex, rows[r, i]), rows[r, i])
-
-
-def peaks_until(t: np.ndarray, rows: np.ndarray, until: np.ndarray) -> np.ndarray:
-    """The largest value of each row over ``t <= until`` (per row; nan: the whole row), a smooth
-    peak inside refined by :func:`refined_peaks`' parabola and the end of the span at ``until``
-    itself, linearly interpolated between its two samples.
 
     A peak cut off by the end of the span is the value at the end, not the sample before it, nor
     the vertex of a parabola through a zero put in place of the samples past the end: either moves

@@ -8,8 +8,6 @@ page's (:mod:`.page`).
 
 from __future__ import annotations
 
-import html
-
 import numpy as np
 from bokeh.layouts import column, row
 from bokeh.models import Button, ColumnDataSource, Div, Range1d, Select, Slider, TabPanel, Tabs, TapTool
@@ -19,7 +17,8 @@ from ..analysis.frame_outputs import LABELS
 from ..config.frame_section import HANDS
 from ..units import FREQUENCY_NAMES, bench_value
 from .frame_session import FRAME_KNOBS, FRAME_RANGES, FrameExplorerSession, FrameViews
-from .page import BASELINE, CURRENT, NOTE, PAGE_TEMPLATE, Entry, _numbers_html, knob_entry, spec_entry, steady_range
+from .page import (BASELINE, CURRENT, NOTE, PAGE_TEMPLATE, Entry, _numbers_html, knob_entry, message_html, spec_entry,
+                   steady_range)
 from .sources import padded
 
 #: The tabs of views, in the order the page shows them.
@@ -230,7 +229,7 @@ class FramePage:
             if name in self.entries:
                 self.entries[name].report(ok, message)
             else:
-                self.hand_note.text = "" if ok else f"<span class='msg'>{html.escape(message)}</span>"
+                self.hand_note.text = message_html(ok, message)
             changed = changed or ok
         if changed:
             self.refresh()

@@ -92,6 +92,11 @@ def _numbers_html(rows, notes=None) -> str:
             + "</table>" + (f"<ul style='font-size:85%;color:#b00;margin:4px 0'>{texts}</ul>" if texts else ""))
 
 
+def message_html(ok: bool, message: str) -> str:
+    """A refused value's message as the page shows it (the ``msg`` span the tests look for), or "" when taken."""
+    return "" if ok else f"<span class='msg'>{html.escape(message)}</span>"
+
+
 class Entry:
     """A typed entry with its one-line message beside it: every typed box of the explorer's pages.
 
@@ -135,7 +140,7 @@ class Entry:
 
     def report(self, ok: bool, message: str = "") -> None:
         """Show whether the box's value was taken: its title and, when it was not, its message."""
-        title, text = (self.title, "") if ok else (self.refused, f"<span class='msg'>{html.escape(message)}</span>")
+        title, text = (self.title if ok else self.refused), message_html(ok, message)
         if self.box.title != title:        # only what changed goes to the browser
             self.box.title = title
         if self.note.text != text:
@@ -400,7 +405,7 @@ class ExplorerPage:
         if name in self.entries:
             self.entries[name].report(ok, message)
         else:
-            self.message.text = "" if ok else f"<span class='msg'>{html.escape(message)}</span>"
+            self.message.text = message_html(ok, message)
         if ok:
             self.refresh()
 

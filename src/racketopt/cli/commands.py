@@ -41,11 +41,10 @@ def _out_dir(args, name: str, sub: str | None = None, files: tuple[str, ...] = (
     return check_output_folder(base / sub if sub else base, "output folder", files)
 
 
-#: The files each command writes into its output folder (checked before the work: none may be a folder).
+#: The files each command writes into its output folder (checked before the work: none may be a folder);
+#: solve's and report's are their model's (:attr:`racketopt.families.Plan.files`).
 FILES = {"simulate": ("timeseries.csv", "summary.json", "impact.png"),
          "sweep": ("sweep.csv", "summary.json", "sweep.png", "sweet_spots.png"),
-         "solve": ("result.json", "curves.csv", "sweet_spot.png", "recipe.md", "customised.yaml"),
-         "report": ("report.html", "report.md", "sensitivity.csv"),
          "pareto": ("front.csv", "front.json", "front.png", "designs.png"),
          "match": ("recipe.md", "match.json", "matched.yaml"),
          "fit": ("fitted.yaml", "fit.json", "fit_report.md", "fit.png"),
@@ -60,26 +59,28 @@ def _failed(reason: str) -> int:
     return EXIT_SOLVER
 
 
-def _impact_point(cfg, args) -> float:
+def _impact_point(family, args) -> float:
     """The impact point of ``--p`` or ``--from-tip-cm`` in the model's coordinate (:meth:`Family.impact_point`)."""
-    from ..families import family_of
-
     tip_cm = getattr(args, "from_tip_cm", None)
     if tip_cm is not None and getattr(args, "p", None) is not None:
-        raise BadInput(f"{cfg.source}: give --p or --from-tip-cm, not both")
-    return family_of(cfg).impact_point(getattr(args, "p", None), tip_cm)
+        raise BadInput(f"{family.cfg.source}: give --p or --from-tip-cm, not both")
+    return family.impact_point(getattr(args, "p", None), tip_cm)
 
 
-def _load(path, args=None):
-    """The config of ``path``, with the command line's ``--model`` and ``--v0`` applied (checked as config values)
-    and its model's own checks passed (:meth:`racketopt.families.Family.check`). Every command takes either model
+def _family(path, args=None):
+    """The model family (:func:`racketopt.families.family_of`) of the config of ``path``, with the command
+    line's ``--model`` and ``--v0`` applied (checked as config values) and its model's own checks passed
+    (:meth:`racketopt.families.Family.check`); the config is its ``cfg``. Every command takes either model
     (docs/frame.md, section 7)."""
     from ..config import load
     from ..families import family_of
 
-    cfg = _apply_flags(load(path), args)
-    family_of(cfg)
-    return cfg
+    return family_of(_apply_flags(load(path), args))
+
+
+def _load(path, args=None):
+    """The config of :func:`_family` (for the commands that hand configs on: compare, match, explore)."""
+    return _family(path, args).cfg
 
 
 def _apply_flags(cfg, args):
@@ -102,13 +103,13 @@ def cmd_validate(args) -> int:
     """What a run checks before its work, without the work: the config, and a design problem's hits
     placed on its racket (as ``solve`` and ``pareto`` do first)."""
     from ..config.frame_section import kind_reason
-    from ..families import family_of
     from ..optimize.robust import check_robust
 
-    cfg = _load(args.config, args)
+    family = _family(args.config, args)
+    cfg = family.cfg
     check_robust(cfg)
     why = kind_reason(cfg.raw, cfg.kind, cfg.racket is not None and cfg.racket.spec is not None)
-    parts = [f"{cfg.source}: ok", f"{cfg.kind} model ({why})", *family_of(cfg).describe()]
+    parts = [f"{cfg.source}: ok", f"{cfg.kind} model ({why})", *family.describe()]
     if cfg.design is not None:
         d = cfg.design
         parts.append(f"design problem {d.objective.name} over {', '.join(v.name for v in d.variables)}")
@@ -117,45 +118,35 @@ def cmd_validate(args) -> int:
 
 
 def cmd_simulate(args) -> int:
-    from ..families import family_of
-
-    cfg = _load(args.config, args)
-    p = _impact_point(cfg, args)
-    out = _out_dir(args, cfg.name, "simulate", FILES["simulate"])
+    family = _family(args.config, args)
+    p = _impact_point(family, args)
+    out = _out_dir(args, family.cfg.name, "simulate", FILES["simulate"])
     with run_lock(out):
-        lines = family_of(cfg).simulate(p, out)
+        lines = family.simulate(p, out)
     print("\n".join(lines))
     print(f"wrote {out}/timeseries.csv, summary.json, impact.png")
     return EXIT_OK
 
 
 def cmd_sweep(args) -> int:
-    from ..families import family_of
-
-    cfg = _load(args.config, args)
-    out = _out_dir(args, cfg.name, "sweep", FILES["sweep"])
+    family = _family(args.config, args)
+    out = _out_dir(args, family.cfg.name, "sweep", FILES["sweep"])
     with run_lock(out):
-        lines, files = family_of(cfg).sweep(out)
+        lines, files = family.sweep(out)
     print("\n".join(lines))
     print(f"wrote {out}/{', '.join(files)}")
     return EXIT_OK
 
 
 def cmd_modes(args) -> int:
-    from ..families import family_of
-
-    cfg = _load(args.config, args)
-    family_of(cfg).modes(args.p, args.out, print)
+    _family(args.config, args).modes(args.p, args.out, print)
     return EXIT_OK
 
 
 def cmd_spec(args) -> int:
     import json
 
-    from ..families import family_of
-
-    cfg = _load(args.config, args)
-    sheet, lines, failure = family_of(cfg).spec()
+    sheet, lines, failure = _family(args.config, args).spec()
     print(json.dumps(sheet, indent=2, allow_nan=False) if args.json else "\n".join(lines))
     if failure:  # as sweep: the sheet is printed, the sweet spots could not be computed
         print(f"racketopt: failed: {failure}", file=sys.stderr)
@@ -196,10 +187,8 @@ def cmd_compare(args) -> int:
 
 def cmd_solve(args) -> int:
     """Exit codes: 0 optimal with a recipe to build, 3 otherwise (the files say why), 2 bad input."""
-    from ..families import family_of
-
-    cfg = _load(args.config, args)
-    return _run_plan(family_of(cfg).solve_plan(args.report), args, cfg.name)
+    family = _family(args.config, args)
+    return _run_plan(family.solve_plan(args.report), args, family.cfg.name)
 
 
 def _run_plan(plan, args, name: str, out=None, heading: str = "") -> int:
@@ -214,14 +203,14 @@ def _run_plan(plan, args, name: str, out=None, heading: str = "") -> int:
 
 
 def cmd_pareto(args) -> int:
-    from ..families import family_of
     from .pareto_command import pareto_and_write
 
-    cfg = _load(args.config, args)
+    family = _family(args.config, args)
+    cfg = family.cfg
     if cfg.pareto is None:
         raise BadInput(f"{cfg.source}: pareto: the front needs a pareto section (bound, from, to, points; "
                        "levels: a second bound for three objectives) beside the design problem")
-    job = family_of(cfg).front_job()  # a frame's bad bounds refused here, before any work
+    job = family.front_job()  # a frame's bad bounds refused here, before any work
     out = _out_dir(args, cfg.name, "pareto", FILES["pareto"])
     with run_lock(out):
         front = pareto_and_write(cfg, out, job=job)

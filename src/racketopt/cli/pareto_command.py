@@ -24,9 +24,8 @@ def pareto_and_write(cfg, out, log=print, job=None):
     Front
         The computed front (:class:`racketopt.fronts.Front`).
     """
-    from ..report.fronts import front_heading, write_interrupted
-
     from ..families import family_of
+    from ..report.fronts import front_heading, write_interrupted
 
     compute, write, method = family_of(cfg).front_job() if job is None else job
     log(front_heading(cfg))

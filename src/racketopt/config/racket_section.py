@@ -17,7 +17,7 @@ from .params import Params
 from .racket import (BALL_STIFFNESS, DETERMINED, IN, POINT, TIP_ENDS, Racket, SpecSheet, check_geometry,
                      default_geometry, frequency_from_ra, params_from_spec)
 from .spec import ModelSpec
-from .unit_slips import bench_range, slip_hint
+from .unit_slips import BENCH_QUANTITIES, bench_range, slip_hint
 from .yamltree import Tree, bench_number, choice, number, section
 
 RACKET_KEYS = ("length_cm", "tip_end", "g_from_butt_cm", "grip_from_butt_cm", "hand_from_butt_cm", "head_size_in2",
@@ -89,7 +89,7 @@ def _lead_on(tree: Tree, r: dict, racket: Racket) -> tuple[tuple[str, float], ..
 
 def _unit_hint(name: str, sheet: SpecSheet, length: float) -> str:
     """The unit hint of a spec-sheet number the racket cannot have (a balance of 0.33: m? give cm), or ""."""
-    if name not in ("balance_cm", "swingweight_kgcm2"):
+    if name not in BENCH_QUANTITIES:
         return ""
     return slip_hint(name, getattr(sheet, name, 0.0), *bench_range(name, length * 100).plausible)
 

@@ -10,11 +10,11 @@ from ..config import Config
 from ..errors import BadInput
 from ..io.files import check_output_folder
 from ..io.lock import run_lock
-from .interface import Fitting, Plan, report_plan_of
+from .interface import REPORT_FILES as COMMON_REPORT_FILES
+from .interface import SOLVE_FILES, Fitting, Plan, report_plan_of
 
-#: The files ``solve`` writes, and ``--report`` adds.
-SOLVE_FILES = ("result.json", "curves.csv", "sweet_spot.png", "recipe.md", "customised.yaml")
-REPORT_FILES = ("report.html", "report.md", "sensitivity.csv", "report_frame_sensitivity.png")
+#: A frame report's files: the common three and the figure of the bench knobs' sensitivities.
+REPORT_FILES = COMMON_REPORT_FILES + ("report_frame_sensitivity.png",)
 
 
 class FrameFamily:

@@ -7,6 +7,10 @@ from typing import Callable, NamedTuple, Protocol
 
 from ..config import Config
 
+#: The files ``solve`` writes on either model, and those ``--report`` (and ``report``) add.
+SOLVE_FILES = ("result.json", "curves.csv", "sweet_spot.png", "recipe.md", "customised.yaml")
+REPORT_FILES = ("report.html", "report.md", "sensitivity.csv")
+
 
 class Fitting(NamedTuple):
     """A model's calibration: ``fit(measurements)``, ``summary_table(result)`` and

@@ -11,11 +11,7 @@ import numpy as np
 
 from ..config import Config
 from ..errors import BadInput, ParameterError, printable
-from .interface import Fitting, Plan, report_plan_of
-
-#: The files ``solve`` writes, and ``--report`` adds.
-SOLVE_FILES = ("result.json", "curves.csv", "sweet_spot.png", "recipe.md", "customised.yaml")
-REPORT_FILES = ("report.html", "report.md", "sensitivity.csv")
+from .interface import REPORT_FILES, SOLVE_FILES, Fitting, Plan, report_plan_of
 
 
 class LumpedFamily:

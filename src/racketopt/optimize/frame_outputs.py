@@ -100,7 +100,8 @@ def write_frame_solve(cfg: Config, result: FrameSolveResult, out, explain=None) 
         "spec_sheet": {"baseline": sheet_numbers(frame_of(cfg), before),
                        "optimum": sheet_numbers(result.model, after)},
         "provenance": frame_record(cfg, result.model, nlp="reduced basis of the baseline's modes (Ritz), "
-                                   "smoothed contact; verified on the optimum's own modes, exact contact", nlp_settings=nlp_settings())}
+                                   "smoothed contact; verified on the optimum's own modes, exact contact",
+                                   nlp_settings=nlp_settings())}
     if result.status == "failed" and explain is not None:
         found = explain(cfg)
         if found and found["reasons"]:

@@ -70,7 +70,8 @@ def frame_front_dict(front: Front) -> dict:
         "points": [dict(zip(columns, row)) for row in rows], "knee": knee, "wall_time_s": front.wall_time_s,
         "method": METHOD, "notes": front.notes, "caveats": front_caveats(front),
         "provenance": frame_record(cfg, frame_of(cfg), nlp="reduced basis of the baseline's modes (Ritz), smoothed "
-                                   "contact; each point verified on its design's own modes, exact contact", nlp_settings=nlp_settings())})
+                                   "contact; each point verified on its design's own modes, exact contact",
+                                   nlp_settings=nlp_settings())})
 
 
 def frame_labels(front: Front) -> dict:
