@@ -98,6 +98,29 @@ def test_a_knob_draws_the_first_pass_then_its_refined_sweet_spots(page):
     assert page.tab_sources[CURVES_TAB].data["vibration_spot"][0] == v.spots["vibration"][0]
 
 
+def test_the_refinement_waits_for_the_browser_to_have_painted_the_first_pass(page):
+    """Its CasADi threads would take the cores from the browser drawing the first pass (v0's p90 309 -> 182 ms,
+    benchmarks/README.md): it runs once the page says it has painted, or after the fallback without word."""
+    from bokeh.server.callbacks import NextTickCallback, TimeoutCallback
+
+    from racketopt.app.frame_page import REFINE_FALLBACK_MS
+
+    _move(page, "v0", 30.0)
+    ticks = set(c for c in page.doc.session_callbacks if isinstance(c, NextTickCallback))  # the slider's own
+    waiting = [c for c in page.doc.session_callbacks if isinstance(c, TimeoutCallback)]
+    assert [c.timeout for c in waiting] == [REFINE_FALLBACK_MS]
+    assert not page.session.current_views.exact
+    page.painted.text = "1734567890123"                     # what the page's CustomJS writes after two frames
+    (now,) = [c for c in page.doc.session_callbacks if isinstance(c, NextTickCallback) and c not in ticks]
+    now.callback()
+    assert page.session.current_views.exact and "refining" not in page.sweet_text.text
+    text = page.sweet_text.text
+    waiting[0].callback()                                   # the fallback finds nothing left to do
+    assert page.sweet_text.text == text
+    js = page.sweet_text.js_property_callbacks["change:text"][0]
+    assert js.args["painted"] is page.painted and "requestAnimationFrame" in js.code
+
+
 def test_the_entries_and_the_table_read_as_the_bench_does():
     """Issue 22, items 12 and 14 on the frame page: a typed entry at the bench's resolution (17.3 cm, not
     17.3392), RA to a tenth, and the tension in kg beside lb (1 lb = 0.45359237 kg)."""

@@ -59,3 +59,22 @@ def test_overhanging_beam_tip_deflection(a, rel):
     c = L - a
     exact = c ** 2 * (a + c) / (3 * EI)                   # Roark, beam with one overhang, end load
     assert static_deflection(uniform(), [0.0, a], L) == pytest.approx(exact, rel=rel)
+
+
+def test_shape_rows_interpolate_a_cubic_exactly_at_any_point():
+    """Hermite elements carry a cubic exactly: w = N(x) q with q its values and slopes at the nodes,
+    everywhere along the beam (element ends, the tip and points inside elements, uneven nodes)."""
+    nodes = np.sort(np.concatenate([[0.0, L], np.random.default_rng(3).uniform(0, L, 12)]))
+    beam = assemble(nodes, lambda x: np.full_like(x, MU), lambda x: np.full_like(x, EI))
+    cubic = np.polynomial.Polynomial([0.3, -1.2, 0.7, 2.5])
+    q = np.empty(beam.dofs)
+    q[0::2], q[1::2] = cubic(nodes), cubic.deriv()(nodes)
+    x = np.concatenate([nodes, np.linspace(0, L, 97)])
+    rows = beam.shape_rows(x)
+    assert np.allclose(rows @ q, cubic(x), rtol=0, atol=1e-13)
+    assert np.array_equal(rows, np.array([beam.shape_row(v) for v in x]))
+
+
+def test_shape_rows_refuse_a_point_off_the_frame():
+    with pytest.raises(ValueError, match="off the frame"):
+        uniform().shape_rows([0.1, L + 1e-3])

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 from bokeh.layouts import column, row
-from bokeh.models import Button, ColumnDataSource, Div, Range1d, Select, Slider, TabPanel, Tabs, TapTool
+from bokeh.models import Button, ColumnDataSource, CustomJS, Div, Range1d, Select, Slider, TabPanel, Tabs, TapTool
 from bokeh.plotting import figure
 
 from ..analysis.frame_outputs import LABELS
@@ -23,6 +23,9 @@ from .sources import padded
 
 #: The tabs of views, in the order the page shows them.
 CURVES_TAB, MODES_TAB = 0, 1
+#: How long a first pass waits for the browser to say it has painted it before its refinement runs anyway [ms]
+#: (a tab in the background paints nothing and never says so).
+REFINE_FALLBACK_MS = 1000
 #: Colours of the three measures and of the modes.
 MEASURE_COLORS = {"vibration": "#d62728", "shock": "#9467bd", "power": "#2ca02c"}
 MODE_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c")
@@ -87,6 +90,13 @@ class FramePage:
                            width=640, height=560, disable_math=True)
         self.frequencies = Div(text=_frequencies_html(session.current_views), width=640, disable_math=True)
         self.message = Div(text="", name="message", styles={"color": "#b00020"})
+        # The browser says when it has painted an update (two animation frames after its last change, the
+        # sweet-spot line, arrived): the first pass's refinement waits for that, so that its CasADi threads
+        # do not take the cores from the browser while it draws the four figures (benchmarks/README.md)
+        self.painted = Div(text="", visible=False, name="painted", tags=["left"])
+        self.painted.on_change("text", lambda _a, _o, _n: self._painted())
+        self.sweet_text.js_on_change("text", CustomJS(args={"painted": self.painted}, code=(
+            "requestAnimationFrame(() => requestAnimationFrame(() => { painted.text = String(Date.now()) }))")))
         #: Knob name -> its slider.
         self.sliders: dict[str, Slider] = {}
         #: Knob name -> its typed entry (the sliders' and the spec sheet's).
@@ -146,7 +156,7 @@ class FramePage:
         items += [reset, self.message]
         for item in items:  # each knob a root of its own (see page.py)
             item.tags = [*item.tags, "left"]
-        return (*items, self.sweet_text, column(self._figures(), name="views"), self.numbers)
+        return (*items, self.painted, self.sweet_text, column(self._figures(), name="views"), self.numbers)
 
     def _measure_figure(self, name: str, x_range, marks: tuple[str, str]):
         """One measure along the face: the baseline (dashed), the current curve, its sweet spot, a reference line."""
@@ -233,11 +243,22 @@ class FramePage:
             changed = changed or ok
         if changed:
             self.refresh()
-            if not self.session.current_views.exact:   # after this update has gone to the browser
-                self.doc.add_timeout_callback(self._refine, 5)
+            self._refine_later()
+
+    def _refine_later(self):
+        """Refine a first pass once the browser has painted it (:meth:`_painted`), or after
+        :data:`REFINE_FALLBACK_MS` without word from it."""
+        if not self.session.current_views.exact:
+            self.doc.add_timeout_callback(self._refine, REFINE_FALLBACK_MS)
+
+    def _painted(self):
+        """The browser has painted the last update: a first pass is refined now."""
+        if not self.session.current_views.exact:
+            self.doc.add_next_tick_callback(self._refine)
 
     def _refine(self):
-        """The sweep's remaining passes, unless a newer knob move is on its way (its own refinement follows)."""
+        """The sweep's remaining passes, unless a newer knob move is on its way (its own refinement follows);
+        nothing when they have run (the browser's word and the fallback both call it)."""
         if self._pending or self._scheduled:
             return
         if self.session.refine():
@@ -272,8 +293,7 @@ class FramePage:
             entry.report(True)
         self.hand_note.text = ""
         self.refresh()
-        if not self.session.current_views.exact:
-            self.doc.add_timeout_callback(self._refine, 5)
+        self._refine_later()
 
     def refresh(self):
         """Move the session's current views into the page, as one message (see :meth:`.page.ExplorerPage.refresh`)."""

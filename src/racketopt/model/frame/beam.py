@@ -92,8 +92,18 @@ class Beam:
         return row
 
     def shape_rows(self, xs) -> np.ndarray:
-        """``N(x)`` for every x of ``xs``: an array ``(len(xs), dofs)``."""
-        return np.array([self.shape_row(x) for x in np.atleast_1d(xs)])
+        """``N(x)`` for every x of ``xs``: an array ``(len(xs), dofs)`` (:meth:`shape_row`'s rows, at once)."""
+        xs = np.atleast_1d(np.asarray(xs, dtype=float))
+        off = (xs < 0.0) | (xs > self.length)
+        if np.any(off):
+            raise ValueError(f"x = {xs[off][0]!r} m is off the frame [0, {self.length}]")
+        e = np.clip(np.searchsorted(self.nodes, xs, side="right") - 1, 0, len(self.nodes) - 2)
+        h = self.nodes[e + 1] - self.nodes[e]
+        xi = (xs - self.nodes[e]) / h
+        local = hermite(xi, 1.0) * np.stack([np.ones_like(h), h, np.ones_like(h), h], axis=-1)
+        rows = np.zeros((xs.size, self.dofs))
+        rows[np.arange(xs.size)[:, None], 2 * e[:, None] + np.arange(4)] = local
+        return rows
 
     def with_point_masses(self, masses) -> "Beam":
         """This beam with point masses ``[(kg, m from the butt), ...]`` added (lead tape)."""
