@@ -31,7 +31,8 @@ def test_a_lead_solve_writes_a_recipe_and_a_config_of_the_racket_it_builds(frame
     recipe = record["recipe"]
     assert recipe["usable"] and recipe["lead_total_g"] == 2.0
     assert record["provenance"]["nlp_settings"] == {"basis_bending_modes": 8, "cvodes_method": "adams",
-                                                    "cvodes_iteration": "functional", "rtol": 1e-6, "atol": 1e-9}
+                                                    "cvodes_iteration": "functional", "rtol": 1e-6, "atol": 1e-9,
+                                                    "after_contact": "closed form from 6 ms (the linear tail's Gramian)"}
     assert recipe["spec_sheet"]["swingweight_kgcm2"] == pytest.approx(320 + 2.0 * PER_G, rel=1e-10)
     assert recipe["spec_sheet"]["mass_g"] == pytest.approx(320.0, rel=1e-12)
     assert recipe["verified"]["constraints"]["lead_total_g"]["holds"]

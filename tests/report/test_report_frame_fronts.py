@@ -6,6 +6,7 @@ import csv
 import json
 
 from racketopt.fronts import Front, FrontPoint
+from racketopt.optimize.frame_nlp import nlp_settings
 from racketopt.report.frame_fronts import frame_labels, write_frame_front
 
 DESIGN = {"objective": {"name": "worst_vibration", "zone_from_tip_cm": [12, 22], "points": 3},
@@ -18,7 +19,7 @@ def _front(cfg) -> Front:
                     slope_fd=-0.011)
     failed = FrontPoint(70.0, "failed", {"mass_ends": 0.4, "string_tension_lb": 49.0}, cfg.params, None, None, None, 30,
                         message="IPOPT did not succeed")
-    return Front(cfg, "ra_max", "ra", "min", [ok, failed], 0.63, 71.0, "m/s", "-", 1.0)
+    return Front(cfg, "ra_max", "ra", "min", [ok, failed], 0.63, 71.0, "m/s", "-", 1.0, nlp_settings=nlp_settings())
 
 
 def _no_nan(text):
@@ -39,6 +40,7 @@ def test_the_files_keep_a_failed_point_without_nan(frame_config, tmp_path):
     assert record["model"] == "frame" and record["provenance"]["model"]["kind"] == "frame"
     assert record["provenance"]["nlp_settings"]["cvodes_method"] == "adams"
     assert record["provenance"]["nlp_settings"]["rtol"] == 1e-6
+    assert record["provenance"]["nlp_settings"]["after_contact"].startswith("closed form from 6 ms")
     assert [p["status"] for p in record["points"]] == ["optimal", "failed"]
     assert record["points"][1]["worst_vibration_ms"] is None and record["points"][1]["ra"] is None
     assert record["objective"]["zone_from_tip_cm"] == [12.0, 22.0]

@@ -29,6 +29,7 @@ from ..config.design import bound_quantity
 from ..config.frame_design import FRAME_CONSTRAINTS
 from ..config.schema import Config
 from ..errors import IntegrationError, Interrupted
+from ..optimize.frame_nlp import nlp_settings
 from ..optimize.frame_solve import (FrameProblem, FrameRun, bench_numbers, build_frame_problem, check_design,
                                     run_frame_problem, verify_design)
 from ..simulation.frame_runs import run_frame
@@ -141,4 +142,5 @@ def frame_front(cfg: Config, log=print, space=None) -> Front:
     base_worst = float(np.max(measures(run_frame(base, space.zone(), cfg.params.v0)).vibration))
     at_base = {**bench_numbers(base), "lead_total_g": 0.0}   # the baseline carries none of the design's lead
     return Front(cfg, bound, record, better, points, base_worst, at_base[name], OBJECTIVE_UNIT,
-                 FRAME_CONSTRAINTS[name], time.perf_counter() - t0)
+                 FRAME_CONSTRAINTS[name], time.perf_counter() - t0,
+                 nlp_settings=nlp_settings(space.split_at(cfg.params.v0)))

@@ -75,7 +75,8 @@ class Front:
 
     ``bound``, ``quantity``, ``better`` (``"max"`` when more of the quantity is better) and
     ``quantity_unit`` describe the swept bound; the ``level_*`` attributes the second swept bound
-    of a front of three objectives (None for two).
+    of a front of three objectives (None for two); ``nlp_settings`` how a frame front's NLP integrated
+    (:func:`racketopt.optimize.frame_nlp.nlp_settings`; empty for the lumped model's).
     """
 
     cfg: Config
@@ -94,6 +95,7 @@ class Front:
     level_better: str | None = None
     level_quantity_unit: str = ""
     baseline_level_quantity: float | None = None
+    nlp_settings: dict = field(default_factory=dict)
 
     def verified(self) -> list[FrontPoint]:
         """The points with status optimal."""

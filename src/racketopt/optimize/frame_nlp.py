@@ -32,6 +32,8 @@ from ..model.frame.beam import assemble, mass_moments
 from ..model.frame.model import HAND_POINT, FrameModel
 from ..model.frame.modes import free_modes
 from ..model.frame.template import RA_CALIBRATION, RA_LOAD, RA_SUPPORTS, SWING_AXIS, FrameShape
+from ..simulation.frame_runs import CONTACT_WINDOW, run_frame
+from .frame_tail import balance, doublings, linear_system, tail_integral
 
 #: Bending modes of the baseline kept in the reduced basis of the NLP.
 BASIS_MODES = 8
@@ -46,10 +48,14 @@ NLP_RTOL, NLP_ATOL = 1e-6, 1e-9
 NLP_METHOD = {"linear_multistep_method": "adams", "nonlinear_solver_iteration": "functional"}
 
 
-def nlp_settings() -> dict:
-    """How the NLP integrates, for a result's provenance: the basis, CVODES' method and tolerances."""
+def nlp_settings(split: bool = True) -> dict:
+    """How the NLP integrates, for a result's provenance: the basis, CVODES' method and tolerances, and how
+    the window after the contact is integrated (``split``: :meth:`FrameSpace.split_at`)."""
+    after = (f"closed form from {CONTACT_WINDOW * 1e3:g} ms (the linear tail's Gramian)" if split
+             else "CVODES to the window's end")
     return {"basis_bending_modes": BASIS_MODES, "cvodes_method": NLP_METHOD["linear_multistep_method"],
-            "cvodes_iteration": NLP_METHOD["nonlinear_solver_iteration"], "rtol": NLP_RTOL, "atol": NLP_ATOL}
+            "cvodes_iteration": NLP_METHOD["nonlinear_solver_iteration"], "rtol": NLP_RTOL, "atol": NLP_ATOL,
+            "after_contact": after}
 
 
 REGION_NAMES = ("stiffness_handle", "stiffness_throat", "stiffness_head")
@@ -119,6 +125,7 @@ class FrameSpace:
         self.k_hand, self.c_hand = phi.T @ kh @ phi, phi.T @ ch @ phi
         self.c_struct = np.diag(2 * base.setup.damping_ratio * self.modes.omega)
         self.hand_row = self.modes.at([HAND_POINT])[0]
+        self._split: dict[float, bool] = {}
         self.bed_per_lb = string_bed_stiffness(1.0, base.sheet.head_size_in2, base.sheet.mains, base.sheet.crosses)
         # rigid-body moments of each density part and of the lead (about the butt)
         self.moments = [mass_moments(assemble(nodes, density_of(k), zero)) for k in range(3)]
@@ -193,9 +200,22 @@ class FrameSpace:
         c_bed = 2 * damping_ratio(BED_RESTITUTION) * ca.sqrt(k_bed * self.base.ball.mass)
         return m_r, k_r, k_bed, c_bed, m_bed
 
-    @cached_property
-    def integrator(self) -> ca.Function:
-        """``F(x0, p) -> qf``: the integral of the squared handle vibration over the window.
+    def split_at(self, v0: float) -> bool:
+        """Whether the window splits at :data:`~racketopt.simulation.frame_runs.CONTACT_WINDOW` at ``v0`` [m/s]:
+        CVODES while the ball is on the strings, the tail's closed form after (:mod:`.frame_tail`).
+
+        As the simulation decides it (``run_frame``'s hand-over), on the baseline at the zone's points:
+        the ball gone and the bed's cubic term below its tolerance at every one. Otherwise CVODES
+        integrates the whole window. The verification runs the optimum's own frame either way.
+        """
+        if v0 not in self._split:
+            runs = run_frame(self.base, self.zone(), v0)
+            self._split[v0] = bool(self.base.setup.window > CONTACT_WINDOW and not np.any(runs.integrated))
+        return self._split[v0]
+
+    def _integrator(self, end: float) -> ca.Function:
+        """``F(x0, p) -> xf, qf``: the states at ``end`` [s] and the integral of the squared handle
+        vibration up to it.
 
         The design enters through ``p = [vec(M_r^-1); vec(K_r); k_bed; c_bed; m_bed; r; phi_p]``
         (:meth:`parameters`): the inverse of the reduced mass matrix is formed once per design
@@ -226,7 +246,45 @@ class FrameSpace:
         opts = {"abstol": NLP_ATOL, "reltol": NLP_RTOL, "max_num_steps": 200_000, **NLP_METHOD,
                 "disable_internal_warnings": True, "show_eval_warnings": False}
         return ca.integrator("frame_design", "cvodes", {"x": y, "p": p, "ode": rhs, "quad": vib ** 2},
-                             0.0, setup.window, opts)
+                             0.0, end, opts)
+
+    @cached_property
+    def integrator(self) -> ca.Function:
+        """The integrals over the whole window (:meth:`_integrator`)."""
+        return self._integrator(self.base.setup.window)
+
+    @cached_property
+    def contact_integrator(self) -> ca.Function:
+        """The integrals over the contact window (:meth:`_integrator`), the tail in closed form after."""
+        return self._integrator(CONTACT_WINDOW)
+
+    @cached_property
+    def tail(self) -> ca.Function:
+        """``T(p, y) -> integral``: the squared handle vibration from the contact window's end to the
+        window's, for the design parameters ``p`` (:meth:`parameters`, ``phi_p`` appended) and the state
+        ``y`` there (:func:`.frame_tail.tail_integral`; the ball's two states unused)."""
+        n = self.modes.shapes.shape[1]
+        p = ca.MX.sym("p", 2 * n * n + 3 + 2 * n)
+        y = ca.MX.sym("y", 2 * n + 4)
+        m_inv = ca.reshape(p[:n * n], n, n)
+        k_r = ca.reshape(p[n * n:2 * n * n], n, n)
+        k_bed, c_bed, m_bed = p[2 * n * n], p[2 * n * n + 1], p[2 * n * n + 2]
+        row, phi = p[2 * n * n + 3:2 * n * n + 3 + n], p[2 * n * n + 3 + n:]
+        a = linear_system(m_inv, k_r, ca.DM(self.c_struct + self.c_hand), k_bed, c_bed, m_bed, phi)
+        weight = ca.vertcat(ca.DM.zeros(n, 1), row, ca.DM.zeros(2, 1))
+        tau = self.base.setup.window - CONTACT_WINDOW
+        scale = float(self.modes.omega[-1])
+        # the block matrix's norm at the baseline, with room for the design's stiffer frames (x1.5 EI:
+        # frequencies x1.22) and for the spare doublings of doublings()
+        base_a = np.array(ca.Function("a", [p], [a])(self.parameters_at_baseline()))
+        d = balance(n, scale)
+        k = doublings(1.5 * np.linalg.norm(base_a / d[:, None] * d[None, :], 1), tau)
+        return ca.Function("frame_tail", [p, y], [tail_integral(a, weight, y[:2 * n + 2], tau, scale, k)])
+
+    def parameters_at_baseline(self) -> np.ndarray:
+        """:meth:`parameters` of the baseline with the zone's first point's ``phi_p`` (numbers)."""
+        phi = self.modes.at(self.zone()[:1]).T
+        return np.concatenate([np.array(self.parameters({})).ravel(), phi.ravel()])
 
     def parameters(self, values: dict):
         """The integrator's design parameters (without phi_p) of a design (MX or numbers)."""
@@ -274,9 +332,12 @@ class FrameSpace:
         x0 = ca.DM.zeros(2 * n + 4)
         x0[-1] = v0
         design = self.parameters(self.values_of(z))
-        mapped = self.integrator.map(len(xs), "thread", 2)
-        out = mapped(x0=ca.repmat(x0, 1, len(xs)), p=ca.vertcat(ca.repmat(design, 1, len(xs)), ca.DM(phi)))
-        return out["qf"]
+        p = ca.vertcat(ca.repmat(design, 1, len(xs)), ca.DM(phi))
+        if not self.split_at(v0):
+            mapped = self.integrator.map(len(xs), "thread", 2)
+            return mapped(x0=ca.repmat(x0, 1, len(xs)), p=p)["qf"]
+        out = self.contact_integrator.map(len(xs), "thread", 2)(x0=ca.repmat(x0, 1, len(xs)), p=p)
+        return out["qf"] + self.tail.map(len(xs))(p, out["xf"])
 
     def model_at(self, values: dict) -> FrameModel:
         """The frame of a design with its own modes (for the verification)."""

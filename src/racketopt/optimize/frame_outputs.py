@@ -25,7 +25,6 @@ from ..config.frame_design import FRAME_CONSTRAINTS, frame_variable
 from ..config.schema import Config
 from ..io.files import plain, write_columns, write_json, write_text
 from ..model.frame.model import FrameModel
-from .frame_nlp import nlp_settings
 from .frame_solve import FrameSolveResult
 from .recipe_text import instructions, one_line
 
@@ -101,7 +100,7 @@ def write_frame_solve(cfg: Config, result: FrameSolveResult, out, explain=None) 
                        "optimum": sheet_numbers(result.model, after)},
         "provenance": frame_record(cfg, result.model, nlp="reduced basis of the baseline's modes (Ritz), "
                                    "smoothed contact; verified on the optimum's own modes, exact contact",
-                                   nlp_settings=nlp_settings())}
+                                   nlp_settings=result.nlp_settings)}
     if result.status == "failed" and explain is not None:
         found = explain(cfg)
         if found and found["reasons"]:

@@ -12,7 +12,7 @@ the variables the optimum is also put on the bench's steps and verified again
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
@@ -25,7 +25,7 @@ from ..errors import BadInput
 from ..model.frame.model import FrameModel
 from ..simulation.frame_runs import run_frame
 from ..simulation.numeric import native_call
-from .frame_nlp import DENSITY_FLOOR, FrameSpace
+from .frame_nlp import DENSITY_FLOOR, FrameSpace, nlp_settings
 from .frame_recipe import FrameRecipe, bench_constraints, make_frame_recipe
 
 #: How far inside a written bound the NLP aims, relative to the bound: the verification checks the
@@ -59,6 +59,8 @@ class FrameSolveResult:
         The optimum as a frame (its own modes).
     zone : ndarray
         The zone's points [m from the butt].
+    nlp_settings : dict
+        How the NLP integrated (:func:`.frame_nlp.nlp_settings`).
     """
 
     status: str
@@ -75,6 +77,7 @@ class FrameSolveResult:
     model: FrameModel
     zone: np.ndarray
     recipe: FrameRecipe | None = None
+    nlp_settings: dict = field(default_factory=nlp_settings)
 
 
 def bench_numbers(model: FrameModel) -> dict:
@@ -278,4 +281,4 @@ def solve_frame(cfg: Config, space: FrameSpace | None = None) -> FrameSolveResul
                                    lambda values: verify_design(space, values, design.constraints, v0))
     return FrameSolveResult(status, run.ipopt_status, run.iterations, run.seconds, space.names, check_baseline(space),
                             run.optimum, problem.worst_rms(run.t), worst, before, constraints, model, space.zone(),
-                            recipe)
+                            recipe, nlp_settings(space.split_at(v0)))

@@ -16,7 +16,6 @@ from ..config.caveats import caveats, quantity_caveat, tag
 from ..config.frame_design import frame_variable
 from ..fronts.points import Front
 from ..io.files import plain, write_csv, write_json
-from ..optimize.frame_nlp import nlp_settings
 from .fronts import _num, _quantity_column, jumps_to, summary_lines
 
 #: How a frame front is made (front.json's ``method``).
@@ -71,7 +70,7 @@ def frame_front_dict(front: Front) -> dict:
         "method": METHOD, "notes": front.notes, "caveats": front_caveats(front),
         "provenance": frame_record(cfg, frame_of(cfg), nlp="reduced basis of the baseline's modes (Ritz), smoothed "
                                    "contact; each point verified on its design's own modes, exact contact",
-                                   nlp_settings=nlp_settings())})
+                                   nlp_settings=front.nlp_settings)})
 
 
 def frame_labels(front: Front) -> dict:
