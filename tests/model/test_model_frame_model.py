@@ -53,7 +53,7 @@ def test_a_restrung_frame_is_the_frame_built_at_that_tension(frame_config):
     cfg = frame_config({"model.frame.elements": 16, "model.frame.bending_modes": 4, "model.frame.window_ms": 20,
                         "model.frame.samples": 100})
     model = build_frame(sheet_of(cfg), cfg.frame)
-    model.impact_modes, model.modes                                    # noqa: B018 - built, to be carried over
+    model.impact_modes, model.modes, model.node_from_tip()             # noqa: B018 - built, to be carried over
     again = restrung(model, 42.0)
     fresh = build_frame(dataclasses.replace(sheet_of(cfg), tension_lb=42.0), cfg.frame)
     assert again.bed == fresh.bed and again.bed != model.bed and again.sheet == fresh.sheet
@@ -61,6 +61,8 @@ def test_a_restrung_frame_is_the_frame_built_at_that_tension(frame_config):
     assert np.array_equal(again.modes.omega, fresh.modes.omega)
     assert np.array_equal(again.dynamics.stiffness, fresh.dynamics.stiffness)
     assert again.ra() == fresh.ra()
+    assert again.nodes_from_tip is model.nodes_from_tip                # found once, kept
+    assert again.node_from_tip() == fresh.node_from_tip() == model.node_from_tip()
     xs = [0.55, 0.6]
     a, b = run_frame(again, xs, 20.0), run_frame(fresh, xs, 20.0)
     assert all(np.array_equal(a.outputs[k], b.outputs[k]) for k in a.outputs)

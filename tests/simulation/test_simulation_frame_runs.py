@@ -160,3 +160,16 @@ def test_above_25_m_s_the_linear_solution_takes_over_and_agrees_with_cvodes_to_t
     assert np.allclose(split.vibration, whole.vibration, rtol=1e-3, atol=0)
     for name in ("shock", "e_apparent", "contact_time"):
         assert np.allclose(getattr(split, name), getattr(whole, name), rtol=1e-9, atol=0), name
+
+
+def test_states_written_into_numpy_are_the_runner_s_own(frame_pure_drive):
+    """The runner writes its states into numpy's memory (Function.buffer, not a DM converted): the same
+    numbers in the same places as the DM the call returns, for a chunk of several points and speeds."""
+    model = frame_pure_drive
+    phi = model.impact_modes.at([0.45, 0.52, 0.6]).T
+    speeds = np.array([20.0, 25.0, 31.0])
+    runner = frame_runs._runner(model, 40, 1, 3)
+    dm = np.array(runner(phi, speeds[None, :])).reshape(model.dynamics.n_states, 3, 41).transpose(1, 0, 2)
+    states = frame_runs._integrate(model, phi, speeds, 40, 1)
+    assert states.shape == (3, model.dynamics.n_states, 41) and np.array_equal(states, dm)
+    assert np.all(states[:, -1, 0] == speeds)                     # the ball's speed at first touch, per point

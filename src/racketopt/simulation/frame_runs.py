@@ -114,13 +114,31 @@ def _integrate(model: FrameModel, phi: np.ndarray, v0: np.ndarray, samples: int,
         speeds = np.concatenate([speeds, np.repeat(speeds[-1:], pad)]) if pad else speeds
         try:
             with interruptible(), quiet_native_output():          # Ctrl-C, and no CasADi dumps on a failure
-                res = np.array(runner(full, speeds[None, :]))
+                res = _call_into_numpy(runner, full, speeds, ns, samples)
         except RuntimeError as exc:
             raise IntegrationError("CV_FAILURE", "tighten model.frame.rtol/atol or shorten the window",
                                    f"a frame impact at v0 = {_speeds_text(speeds)} "
                                    f"({str(exc).splitlines()[-1][:120]})") from None
-        out.append(res.reshape(ns, size, samples + 1).transpose(1, 0, 2)[:size - pad])
+        out.append(res[:size - pad])
     return np.concatenate(out, axis=0)
+
+
+def _call_into_numpy(runner: ca.Function, phi: np.ndarray, speeds: np.ndarray, ns: int, samples: int) -> np.ndarray:
+    """``runner(phi, speeds)`` as states ``(points, states, samples + 1)``, written by CasADi straight into numpy.
+
+    Through :meth:`casadi.Function.buffer` (CasADi reads and writes the arrays' memory, column-major)
+    rather than a DM and its conversion: the conversion copied element by element, 34 ms of an
+    81-point sweep's 487 000 numbers (a call of CasADi's own copying them took 1.2 ms).
+    """
+    points = phi.shape[1]
+    args = [np.ascontiguousarray(phi.T).ravel(), np.ascontiguousarray(speeds, dtype=float)]   # column-major
+    states = np.empty((points, samples + 1, ns))           # column-major (ns, points (samples + 1)), the map's layout
+    buf, call = runner.buffer()
+    for i, arg in enumerate(args):
+        buf.set_arg(i, memoryview(arg))
+    buf.set_res(0, memoryview(states.reshape(-1)))
+    call()
+    return states.transpose(0, 2, 1)
 
 
 def _free_system(model: FrameModel, phi_p: np.ndarray) -> np.ndarray:

@@ -175,9 +175,17 @@ class FrameModel:
         return a + b / ra_deflection(self.shape, self.setup.elements, self.point_masses)
 
     def node_from_tip(self, mode: int = 1) -> float:
-        """The node of bending mode ``mode`` in the head nearest the tip, from the tip [m]."""
-        nodes = self.modes.nodes(mode)
-        return float(self.sheet.length - nodes.max())
+        """The node of bending mode ``mode`` in the head nearest the tip, from the tip [m] (found once per
+        frame: the explorer asks at every update)."""
+        known = self.nodes_from_tip
+        if mode not in known:
+            known[mode] = float(self.sheet.length - self.modes.nodes(mode).max())
+        return known[mode]
+
+    @cached_property
+    def nodes_from_tip(self) -> dict:
+        """The nodes :meth:`node_from_tip` has found, by mode."""
+        return {}
 
     def held_modes(self) -> tuple[np.ndarray, np.ndarray]:
         """Frequencies [Hz] and damping ratios of the hand-held frame's bending modes, ascending.
@@ -272,7 +280,7 @@ def bed_of_sheet(sheet: FrameSheet) -> Bed:
 
 
 #: What a frame keeps when it is strung again: none of it depends on the tension.
-TENSION_FREE = ("point_masses", "beam", "frame_beam", "modes", "impact_modes")
+TENSION_FREE = ("point_masses", "beam", "frame_beam", "modes", "impact_modes", "nodes_from_tip")
 
 
 def restrung(model: FrameModel, tension_lb: float) -> FrameModel:
