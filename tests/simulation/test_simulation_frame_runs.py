@@ -65,9 +65,13 @@ def test_without_losses_energy_is_conserved(frame_config):
     switch = int(round(frame_runs.CONTACT_WINDOW / (runs.t[1] - runs.t[0])))
     # CVODES while the ball is on: the whole energy, cubic term included
     assert np.max(np.abs(energy[:, :switch + 1] - e0)) < 1e-6 * e0
-    # the exact linear solution after: its own energy (the cubic term is dropped) to rounding
-    after = linear[:, switch:]
-    assert np.max(np.abs(after - after[:, :1])) < 1e-7 * e0
+    # the exact linear solution after: its own energy (the cubic term is dropped) to rounding; a bed that
+    # no dashpot calms keeps ringing near the tip, its cubic term over the tolerance: CVODES to the end,
+    # the whole energy kept
+    assert list(runs.integrated) == [True, False]
+    after = linear[1, switch:]
+    assert np.max(np.abs(after - after[0])) < 1e-7 * e0
+    assert np.max(np.abs(energy[0] - e0)) < 1e-6 * e0
 
 
 def test_exact_solution_after_release_agrees_with_cvodes_to_the_end(frame_pure_drive, monkeypatch):
@@ -173,3 +177,19 @@ def test_states_written_into_numpy_are_the_runner_s_own(frame_pure_drive):
     states = frame_runs._integrate(model, phi, speeds, 40, 1)
     assert states.shape == (3, model.dynamics.n_states, 41) and np.array_equal(states, dm)
     assert np.all(states[:, -1, 0] == speeds)                     # the ball's speed at first touch, per point
+
+
+def test_the_hand_over_weighs_the_bed_s_oscillation_not_one_instant(frame_pure_drive):
+    """A bed passing its rest position (x = 0) at the hand-over still stretches by its amplitude: its share is
+    that of a harmonic oscillation, ``k_3 A^2 / k_s`` with ``A^2 = x^2 + (x'/omega)^2``, the same at every phase."""
+    model = frame_pure_drive
+    n = model.dynamics.n
+    phi = model.impact_modes.at([0.5]).T
+    omega = np.sqrt(model.bed.stiffness / model.bed.mass)
+    amplitude = 2e-3                                               # m
+    phases = np.linspace(0, np.pi, 7)
+    states = np.zeros((phases.size, model.dynamics.n_states))
+    states[:, 2 * n] = amplitude * np.cos(phases)                 # the frame at rest: x is the bed's own
+    states[:, 2 * n + 1] = -amplitude * omega * np.sin(phases)
+    share = frame_runs._linear_share(model, states, np.repeat(phi, phases.size, axis=1))
+    assert np.allclose(share, model.bed.cubic * amplitude ** 2 / model.bed.stiffness, rtol=1e-12)

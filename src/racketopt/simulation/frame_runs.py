@@ -4,7 +4,7 @@ While the ball presses on the strings the equations are nonlinear (the ball's la
 stretch): CVODES integrates them from first touch over :data:`CONTACT_WINDOW`, one integrator
 per frame mapped over the impact points (``casadi.Function.map`` over threads; the mode values
 at the point are a parameter). Once the ball has left, frame, hand and bed are linear but for
-the bed's cubic term, whose share of the bed's force at the residual deflections is checked
+the bed's cubic term, whose share of the bed's force over its remaining oscillation is checked
 below :data:`LINEAR_TOLERANCE` (else the point is integrated by CVODES to the end): the rest of
 the window is the exact solution of the linear system, stepped by its matrix exponential on
 the sample grid. A ball that would touch the strings again is integrated by CVODES to the end.
@@ -30,7 +30,8 @@ CHUNK = 81
 #: Time from first touch integrated by CVODES [s]: longer than the contacts at 5-60 m/s (a
 #: ball still on the strings then is integrated by CVODES to the end).
 CONTACT_WINDOW = 0.006
-#: The largest share of the bed's force the cubic term may have when the linear solution takes over.
+#: The largest share of the bed's force the cubic term may have over the bed's oscillation when the linear
+#: solution takes over (:func:`_linear_share`; over the catalogue at 15-40 m/s at most 5.3 %, docs/frame.md).
 #: The error it makes is that of the measures, checked against CVODES over the whole window (3 catalogue
 #: frames x 15-40 m/s x 41 points, benchmarks/README.md run 7): the vibration within 2.2e-4 point by
 #: point where the share was 2-3 %, and at most 2e-3 anywhere (not where the share was largest), below the
@@ -212,10 +213,18 @@ def _propagate(model: FrameModel, phi: np.ndarray, start: np.ndarray, steps: int
 
 
 def _linear_share(model: FrameModel, states: np.ndarray, phi: np.ndarray) -> np.ndarray:
-    """The cubic term's share of the bed's force at the states ``(points, states)``."""
+    """The cubic term's share of the bed's force over its oscillation from the states ``(points, states)``.
+
+    ``k_3 A^2 / k_s`` with the amplitude ``A^2 = x^2 + (x' / omega_s)^2`` of the bed's stretch x
+    against the frame, omega_s its mode on a rigid frame: not the share at that instant, which a bed
+    passing through its rest position at the hand-over would show as none (on the catalogue frames at
+    40 m/s the instant's share was 2.4 % where the oscillation's was 4.3 %).
+    """
     n = model.dynamics.n
-    x = np.abs(states[:, 2 * n] - np.einsum("pi,ip->p", states[:, :n], phi))
-    return model.bed.cubic * x ** 2 / model.bed.stiffness
+    x = states[:, 2 * n] - np.einsum("pi,ip->p", states[:, :n], phi)
+    rate = states[:, 2 * n + 1] - np.einsum("pi,ip->p", states[:, n:2 * n], phi)
+    bed = model.bed
+    return bed.cubic * (x ** 2 + rate ** 2 * bed.mass / bed.stiffness) / bed.stiffness
 
 
 def run_frame(model: FrameModel, positions, v0, threads: int = 2, keep_states: bool = False) -> FrameRuns:
@@ -243,8 +252,9 @@ def run_frame(model: FrameModel, positions, v0, threads: int = 2, keep_states: b
     if first < total:
         end = states[:, :, -1]
         gap = end[:, -2] - end[:, 2 * n]                            # ball minus bed: < 0 once it has left
-        leaving = end[:, -1] - end[:, 2 * n + 1] < 0
-        ok = (gap < 0) & leaving & (_linear_share(model, end, phi) < LINEAR_TOLERANCE)
+        # (a bed ringing faster than the ball leaves may be moving toward it then: the propagation says
+        # whether it reaches the ball, below; that alone had sent a sixth of a face to CVODES to the end)
+        ok = (gap < 0) & (_linear_share(model, end, phi) < LINEAR_TOLERANCE)
         rest = np.zeros((len(positions), dyn.n_states, total - first + 1))
         if np.any(ok):
             rest[ok] = _propagate(model, phi[:, ok], end[ok], total - first)
