@@ -79,7 +79,8 @@ def _integrals(space, z0, split):
     return [np.array(v) for v in ca.Function("f", [z], [q, ca.jacobian(q, z)])(z0)]
 
 
-@pytest.mark.parametrize("z0", [[1.0, 0.57, 55.0], [1.4, 0.1, 42.0]], ids=["baseline", "a stiff throat at 42 lb"])
+@pytest.mark.parametrize("z0", [[1.0, 0.57, 55.0], [1.4, 0.1, 42.0], [9.0, -0.4, 65.0]],
+                         ids=["baseline", "a stiff throat at 42 lb", "EI x9 in the throat, light ends, 65 lb"])
 def test_the_split_window_gives_the_whole_window_s_integrals_and_jacobian(space, z0):
     """CVODES over 6 ms and the tail's closed form after against CVODES over the whole 30 ms: the same
     integrals but for the tail's linear bed (its cubic term dropped, as the simulation drops it) and the

@@ -58,6 +58,8 @@ def nlp_settings(split: bool = True) -> dict:
             "after_contact": after}
 
 
+#: How much higher than the baseline's a design's frequencies may be for the tail's step count (:attr:`FrameSpace.tail`).
+TAIL_ROOM = 16.0
 REGION_NAMES = ("stiffness_handle", "stiffness_throat", "stiffness_head")
 #: Least line density anywhere, in mean densities (as the template's own check).
 DENSITY_FLOOR = 0.05
@@ -274,11 +276,12 @@ class FrameSpace:
         weight = ca.vertcat(ca.DM.zeros(n, 1), row, ca.DM.zeros(2, 1))
         tau = self.base.setup.window - CONTACT_WINDOW
         scale = float(self.modes.omega[-1])
-        # the block matrix's norm at the baseline, with room for the design's stiffer frames (x1.5 EI:
-        # frequencies x1.22) and for the spare doublings of doublings()
+        # the block matrix's norm at the baseline, with room for any design's frame: up to TAIL_ROOM times
+        # its frequencies (EI x10 and a region's density down to the floor, 5 %, give at most 14x); a
+        # doubling more than needed costs three 22 x 22 products and no accuracy
         base_a = np.array(ca.Function("a", [p], [a])(self.parameters_at_baseline()))
         d = balance(n, scale)
-        k = doublings(1.5 * np.linalg.norm(base_a / d[:, None] * d[None, :], 1), tau)
+        k = doublings(TAIL_ROOM * np.linalg.norm(base_a / d[:, None] * d[None, :], 1), tau)
         return ca.Function("frame_tail", [p, y], [tail_integral(a, weight, y[:2 * n + 2], tau, scale, k)])
 
     def parameters_at_baseline(self) -> np.ndarray:
