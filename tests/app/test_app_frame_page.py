@@ -92,33 +92,61 @@ def test_the_tension_slider_spans_the_config_s_stringing_range(page):
 def test_a_knob_draws_the_first_pass_then_its_refined_sweet_spots(page):
     _move(page, "v0", 30.0)
     assert "refining" in page.sweet_text.text and not page.session.current_views.exact
-    page._refine()                                            # the timeout callback the page scheduled
+    page._refine(page._updates)                               # what the page's word (or its fallback) calls
     v = page.session.current_views
     assert v.exact and "refining" not in page.sweet_text.text
     assert page.tab_sources[CURVES_TAB].data["vibration_spot"][0] == v.spots["vibration"][0]
 
 
-def test_the_refinement_waits_for_the_browser_to_have_painted_the_first_pass(page):
-    """Its CasADi threads would take the cores from the browser drawing the first pass (v0's p90 309 -> 182 ms,
-    benchmarks/README.md): it runs once the page says it has painted, or after the fallback without word."""
+def _callbacks(page, kind):
     from bokeh.server.callbacks import NextTickCallback, TimeoutCallback
 
+    return [c for c in page.doc.session_callbacks if isinstance(c, {"tick": NextTickCallback,
+                                                                    "timeout": TimeoutCallback}[kind])]
+
+
+def test_the_refinement_waits_for_the_browser_to_have_painted_the_first_pass(page):
+    """Its CasADi threads would take the cores from the browser drawing the first pass (v0's p90 309 -> 182 ms,
+    benchmarks/README.md): it runs once the page says it has painted that update, or after the fallback."""
     from racketopt.app.frame_page import REFINE_FALLBACK_MS
+    from racketopt.app.page import PAGE_TEMPLATE
 
     _move(page, "v0", 30.0)
-    ticks = set(c for c in page.doc.session_callbacks if isinstance(c, NextTickCallback))  # the slider's own
-    waiting = [c for c in page.doc.session_callbacks if isinstance(c, TimeoutCallback)]
-    assert [c.timeout for c in waiting] == [REFINE_FALLBACK_MS]
-    assert not page.session.current_views.exact
-    page.painted.text = "1734567890123"                     # what the page's CustomJS writes after two frames
-    (now,) = [c for c in page.doc.session_callbacks if isinstance(c, NextTickCallback) and c not in ticks]
+    ticks = set(_callbacks(page, "tick"))                   # the slider's own
+    (fallback,) = _callbacks(page, "timeout")
+    assert fallback.timeout == REFINE_FALLBACK_MS and not page.session.current_views.exact
+    page.painted.text = str(page._updates)                  # what the page's CustomJS writes after two frames
+    (now,) = [c for c in _callbacks(page, "tick") if c not in ticks]
     now.callback()
     assert page.session.current_views.exact and "refining" not in page.sweet_text.text
     text = page.sweet_text.text
-    waiting[0].callback()                                   # the fallback finds nothing left to do
+    fallback.callback()                                     # the fallback finds nothing left to do
     assert page.sweet_text.text == text
     js = page.sweet_text.js_property_callbacks["change:text"][0]
-    assert js.args["painted"] is page.painted and "requestAnimationFrame" in js.code
+    assert js.args["painted"] is page.painted and "views-n" in js.code and "requestAnimationFrame" in js.code
+    from bokeh.embed import file_html
+    from bokeh.resources import CDN
+
+    html = file_html(page.doc, CDN, template=PAGE_TEMPLATE)   # the page as the template lays it out
+    assert f'data-root-id="{page.painted.id}"' in html          # embedded, so the browser has it to write
+
+
+def test_a_late_word_or_timer_of_an_earlier_update_refines_nothing(page):
+    """A move's report or fallback arriving after the next move's first pass leaves that pass for its own."""
+    _move(page, "v0", 30.0)
+    (first_fallback,) = _callbacks(page, "timeout")
+    first = str(page._updates)
+    _move(page, "v0", 31.0)
+    assert first_fallback not in _callbacks(page, "timeout")   # dropped when the next move scheduled its own
+    ticks = set(_callbacks(page, "tick"))
+    page.painted.text = first                                # the first move's paint, reported late
+    assert set(_callbacks(page, "tick")) == ticks
+    first_fallback.callback()                                # had it fired anyway
+    assert not page.session.current_views.exact and "refining" in page.sweet_text.text
+    page.painted.text = str(page._updates)
+    (now,) = [c for c in _callbacks(page, "tick") if c not in ticks]
+    now.callback()
+    assert page.session.current_views.exact
 
 
 def test_the_entries_and_the_table_read_as_the_bench_does():

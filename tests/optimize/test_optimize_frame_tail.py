@@ -79,8 +79,8 @@ def _integrals(space, z0, split):
     return [np.array(v) for v in ca.Function("f", [z], [q, ca.jacobian(q, z)])(z0)]
 
 
-@pytest.mark.parametrize("z0", [[1.0, 0.57, 55.0], [1.4, 0.1, 42.0], [9.0, -0.4, 65.0]],
-                         ids=["baseline", "a stiff throat at 42 lb", "EI x9 in the throat, light ends, 65 lb"])
+@pytest.mark.parametrize("z0", [[1.0, 0.57, 55.0], [1.4, 0.1, 42.0], [1.5, 1.2, 65.0]],
+                         ids=["baseline", "a stiff throat at 42 lb", "the box's stiff, heavy-ended, tight corner"])
 def test_the_split_window_gives_the_whole_window_s_integrals_and_jacobian(space, z0):
     """CVODES over 6 ms and the tail's closed form after against CVODES over the whole 30 ms: the same
     integrals but for the tail's linear bed (its cubic term dropped, as the simulation drops it) and the
@@ -114,3 +114,47 @@ def test_the_tail_s_system_is_the_simulation_s_once_the_ball_has_gone(space):
     a = np.array(linear_system(ca.DM.eye(dyn.n), ca.DM(dyn.stiffness), ca.DM(dyn.damping), model.bed.stiffness,
                                model.bed.damping, model.bed.mass, ca.DM(phi)))
     assert np.array_equal(a, _free_system(model, phi[:, 0]))
+
+
+def test_a_solve_whose_optimum_the_simulation_does_not_hand_over_is_solved_again_whole(frame_config, monkeypatch):
+    """split_at looks at the baseline only: where the optimum's own runs are not handed over at 6 ms, the tail
+    the NLP took in closed form was not the frame's, and the solve runs again with CVODES to the end."""
+    from racketopt.optimize import frame_solve
+    from racketopt.simulation import frame_runs
+
+    cfg = frame_config({"model.frame.elements": 16,
+                        "design": {"objective": {"name": "worst_vibration", "zone_from_tip_cm": [15, 19], "points": 2},
+                                   "variables": {"string_tension_lb": [50, 60]}, "solver": {"max_iter": 8}}})
+    held, real = [], frame_solve.split_held
+    monkeypatch.setattr(frame_solve, "split_held", lambda *a: held.append(a) and False)
+    result = frame_solve.solve_frame(cfg)
+    assert len(held) == 1 and "solved again" in result.nlp_settings["after_contact"]
+    space = frame_solve.check_design(cfg)
+    assert real(space, space.base, cfg.params.v0)                          # the real check, on the baseline
+    monkeypatch.setattr(frame_runs, "LINEAR_TOLERANCE", 0.0)
+    assert not real(space, space.base, cfg.params.v0)
+
+
+def test_without_the_split_the_nlp_calls_the_whole_window_s_integrator(space):
+    """The path taken, not a label: with split_at False the contact integrator and the tail are never built."""
+    fresh = FrameSpace(space.base, space.design)
+    fresh.integrate_whole(25.0)
+    z = ca.MX.sym("z", 3)
+    fresh.vibration_integrals(z, 25.0)
+    assert "integrator" in fresh.__dict__ and "contact_integrator" not in fresh.__dict__ and "tail" not in fresh.__dict__
+    space.vibration_integrals(z, 25.0)
+    assert "contact_integrator" in space.__dict__ and "tail" in space.__dict__
+
+
+def test_the_tail_s_steps_follow_the_design_box(frame_config):
+    """A box that allows EI x10 in the throat gets the room for it (the balanced norm grows as EI over the
+    density), and the split still gives the whole window's integrals at EI x9 with light ends at 65 lb."""
+    design = FrameDesign((14.0, 20.0), 2, {"stiffness_throat": (0.7, 10.0), "mass_ends": (-0.5, 1.2),
+                                           "string_tension_lb": (40.0, 65.0)}, {})
+    wide = FrameSpace(frame_of(frame_config()), design)
+    narrow = FrameSpace(wide.base, FrameDesign((14.0, 20.0), 2, {"stiffness_throat": (0.7, 1.5)}, {}))
+    assert wide.tail_room() >= 20.0 and narrow.tail_room() == pytest.approx(3.0)
+    z0 = [9.0, -0.4, 65.0]
+    split, whole = _integrals(wide, z0, True), _integrals(wide, z0, False)
+    assert np.allclose(split[0], whole[0], rtol=1e-3, atol=0)
+    assert np.allclose(split[1], whole[1], rtol=0, atol=5e-4 * np.abs(whole[1]).max())

@@ -153,7 +153,7 @@ def test_above_25_m_s_the_linear_solution_takes_over_and_agrees_with_cvodes_to_t
     runs = run_frame(frame_pure_drive, xs, 30.0, keep_states=True)
     switch = int(np.ceil(frame_runs.CONTACT_WINDOW / (runs.t[1] - runs.t[0])))
     phi = frame_pure_drive.impact_modes.at(xs).T
-    share = frame_runs._linear_share(frame_pure_drive, runs.states[:, :, switch], phi)
+    share = frame_runs._linear_share(frame_pure_drive, runs.states[:, :, switch:], phi)
     assert np.any(share > 0.02) and np.all(share < frame_runs.LINEAR_TOLERANCE)
     assert not np.any(runs.integrated)
     split = measures(runs)
@@ -179,17 +179,22 @@ def test_states_written_into_numpy_are_the_runner_s_own(frame_pure_drive):
     assert np.all(states[:, -1, 0] == speeds)                     # the ball's speed at first touch, per point
 
 
-def test_the_hand_over_weighs_the_bed_s_oscillation_not_one_instant(frame_pure_drive):
-    """A bed passing its rest position (x = 0) at the hand-over still stretches by its amplitude: its share is
-    that of a harmonic oscillation, ``k_3 A^2 / k_s`` with ``A^2 = x^2 + (x'/omega)^2``, the same at every phase."""
+def test_the_hand_over_weighs_the_bed_s_stretch_along_the_tail_not_at_one_instant(frame_pure_drive, monkeypatch):
+    """The cubic term's share is taken along the exact solution after the hand-over: with the tolerance
+    set between a point's share at 6 ms and its largest share later, that point goes to CVODES to the end,
+    and a tolerance above the largest keeps it linear (shares recomputed here from the states)."""
     model = frame_pure_drive
     n = model.dynamics.n
-    phi = model.impact_modes.at([0.5]).T
-    omega = np.sqrt(model.bed.stiffness / model.bed.mass)
-    amplitude = 2e-3                                               # m
-    phases = np.linspace(0, np.pi, 7)
-    states = np.zeros((phases.size, model.dynamics.n_states))
-    states[:, 2 * n] = amplitude * np.cos(phases)                 # the frame at rest: x is the bed's own
-    states[:, 2 * n + 1] = -amplitude * omega * np.sin(phases)
-    share = frame_runs._linear_share(model, states, np.repeat(phi, phases.size, axis=1))
-    assert np.allclose(share, model.bed.cubic * amplitude ** 2 / model.bed.stiffness, rtol=1e-12)
+    xs = model.sheet.length - np.array([0.05, 0.12, 0.20])
+    phi = model.impact_modes.at(xs).T
+    runs = run_frame(model, xs, 40.0, keep_states=True)
+    assert not np.any(runs.integrated)
+    switch = int(np.ceil(frame_runs.CONTACT_WINDOW / (runs.t[1] - runs.t[0])))
+    x = runs.states[:, 2 * n, switch:] - np.einsum("pis,ip->ps", runs.states[:, :n, switch:], phi)
+    share = model.bed.cubic * x ** 2 / model.bed.stiffness
+    at_hand_over, largest = share[:, 0], share.max(axis=1)
+    grows = int(np.argmax(largest / at_hand_over))
+    assert largest[grows] > 1.2 * at_hand_over[grows]               # the bed stretches further after 6 ms
+    monkeypatch.setattr(frame_runs, "LINEAR_TOLERANCE", 0.5 * (at_hand_over[grows] + largest[grows]))
+    routed = run_frame(model, xs, 40.0).integrated
+    assert routed[grows] and list(routed) == list(largest >= frame_runs.LINEAR_TOLERANCE)

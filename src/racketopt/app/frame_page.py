@@ -26,6 +26,12 @@ CURVES_TAB, MODES_TAB = 0, 1
 #: How long a first pass waits for the browser to say it has painted it before its refinement runs anyway [ms]
 #: (a tab in the background paints nothing and never says so).
 REFINE_FALLBACK_MS = 1000
+#: The page's word that it has painted an update: two animation frames after the sweet-spot line changed,
+#: the update's number (its hidden ``views-n``) into the hidden ``painted`` Div, which the server hears.
+PAINTED_JS = """
+const n = cb_obj.text.match(/id='views-n' hidden>(\\d+)</);
+requestAnimationFrame(() => requestAnimationFrame(() => { painted.text = n ? n[1] : ""; }));
+"""
 #: Colours of the three measures and of the modes.
 MEASURE_COLORS = {"vibration": "#d62728", "shock": "#9467bd", "power": "#2ca02c"}
 MODE_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c")
@@ -93,10 +99,13 @@ class FramePage:
         # The browser says when it has painted an update (two animation frames after its last change, the
         # sweet-spot line, arrived): the first pass's refinement waits for that, so that its CasADi threads
         # do not take the cores from the browser while it draws the four figures (benchmarks/README.md)
+        # (it reports the update's number, the sweet-spot line's hidden views-n, so that a late report of an
+        # earlier update refines nothing)
         self.painted = Div(text="", visible=False, name="painted", tags=["left"])
-        self.painted.on_change("text", lambda _a, _o, _n: self._painted())
-        self.sweet_text.js_on_change("text", CustomJS(args={"painted": self.painted}, code=(
-            "requestAnimationFrame(() => requestAnimationFrame(() => { painted.text = String(Date.now()) }))")))
+        self.painted.on_change("text", lambda _a, _o, new: self._painted(new))
+        self.sweet_text.js_on_change("text", CustomJS(args={"painted": self.painted}, code=PAINTED_JS))
+        self._fallback = None                # the pending fallback's callback
+        self._refined = -1                   # the update whose first pass the refinement last took up
         #: Knob name -> its slider.
         self.sliders: dict[str, Slider] = {}
         #: Knob name -> its typed entry (the sliders' and the spec sheet's).
@@ -246,21 +255,31 @@ class FramePage:
             self._refine_later()
 
     def _refine_later(self):
-        """Refine a first pass once the browser has painted it (:meth:`_painted`), or after
-        :data:`REFINE_FALLBACK_MS` without word from it."""
+        """Refine this update's first pass once the browser has painted it (:meth:`_painted`), or after
+        :data:`REFINE_FALLBACK_MS` without word from it (the fallback of an earlier update is dropped)."""
+        if self._fallback is not None:
+            try:
+                self.doc.remove_timeout_callback(self._fallback)
+            except ValueError:                                  # it has run
+                pass
+            self._fallback = None
         if not self.session.current_views.exact:
-            self.doc.add_timeout_callback(self._refine, REFINE_FALLBACK_MS)
+            update = self._updates
+            self._fallback = self.doc.add_timeout_callback(lambda: self._refine(update), REFINE_FALLBACK_MS)
 
-    def _painted(self):
-        """The browser has painted the last update: a first pass is refined now."""
-        if not self.session.current_views.exact:
-            self.doc.add_next_tick_callback(self._refine)
+    def _painted(self, reported: str):
+        """The browser has painted update ``reported``: if it is the current first pass, it is refined now."""
+        if reported == str(self._updates) and not self.session.current_views.exact:
+            update = self._updates
+            self.doc.add_next_tick_callback(lambda: self._refine(update))
 
-    def _refine(self):
-        """The sweep's remaining passes, unless a newer knob move is on its way (its own refinement follows);
-        nothing when they have run (the browser's word and the fallback both call it)."""
-        if self._pending or self._scheduled:
+    def _refine(self, update: int):
+        """The sweep's remaining passes of update ``update``'s first pass, once: not for an earlier update, nor
+        while a newer knob move is on its way (its own refinement follows), nor a second time (the browser's
+        word and the fallback both call it, and a refinement that failed is not tried again)."""
+        if self._pending or self._scheduled or update != self._updates or update == self._refined:
             return
+        self._refined = update
         if self.session.refine():
             self.refresh()
 

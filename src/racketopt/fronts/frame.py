@@ -31,7 +31,7 @@ from ..config.schema import Config
 from ..errors import IntegrationError, Interrupted
 from ..optimize.frame_nlp import nlp_settings
 from ..optimize.frame_solve import (FrameProblem, FrameRun, bench_numbers, build_frame_problem, check_design,
-                                    run_frame_problem, verify_design)
+                                    run_frame_problem, split_held, verify_design)
 from ..simulation.frame_runs import run_frame
 from .points import Front, FrontPoint, point_text
 from .rules import finite_difference_slopes, mark_dominance
@@ -74,13 +74,16 @@ def frame_point(cfg: Config, problem: FrameProblem, value: float, run: FrameRun)
     ranges = swept_ranges(cfg, value)
     slope = slope_of(problem, run, name)
     try:
-        worst, held, _model = verify_design(problem.space, run.optimum, ranges, cfg.params.v0)
+        worst, held, model = verify_design(problem.space, run.optimum, ranges, cfg.params.v0)
     except IntegrationError as exc:
         return FrontPoint(value, "unverified", dict(run.optimum), cfg.params, None, None, slope, run.iterations,
                           message=f"the verification could not run: {exc}", run=run)
     bad = [n for n, (_v, _a, _b, holds) in held.items() if not holds]
     status = "unverified" if bad else "optimal"
     message = "the verified design violates " + ", ".join(bad) if bad else ""
+    if not bad and problem.space.split_at(cfg.params.v0) and not split_held(problem.space, model, cfg.params.v0):
+        message = ("the NLP took the window after 6 ms in closed form, but here the simulation did not hand "
+                   "over at every zone point: the slope is approximate (the verified numbers stand)")
     return FrontPoint(value, status, dict(run.optimum), cfg.params, worst, held[name][0], slope, run.iterations,
                       message=message, run=run)
 

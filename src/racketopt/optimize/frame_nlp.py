@@ -58,8 +58,6 @@ def nlp_settings(split: bool = True) -> dict:
             "after_contact": after}
 
 
-#: How much higher than the baseline's a design's frequencies may be for the tail's step count (:attr:`FrameSpace.tail`).
-TAIL_ROOM = 16.0
 REGION_NAMES = ("stiffness_handle", "stiffness_throat", "stiffness_head")
 #: Least line density anywhere, in mean densities (as the template's own check).
 DENSITY_FLOOR = 0.05
@@ -215,6 +213,10 @@ class FrameSpace:
             self._split[v0] = bool(self.base.setup.window > CONTACT_WINDOW and not np.any(runs.integrated))
         return self._split[v0]
 
+    def integrate_whole(self, v0: float) -> None:
+        """Integrate the whole window by CVODES at ``v0`` [m/s] from now on (:meth:`split_at` False)."""
+        self._split[v0] = False
+
     def _integrator(self, end: float) -> ca.Function:
         """``F(x0, p) -> xf, qf``: the states at ``end`` [s] and the integral of the squared handle
         vibration up to it.
@@ -276,13 +278,29 @@ class FrameSpace:
         weight = ca.vertcat(ca.DM.zeros(n, 1), row, ca.DM.zeros(2, 1))
         tau = self.base.setup.window - CONTACT_WINDOW
         scale = float(self.modes.omega[-1])
-        # the block matrix's norm at the baseline, with room for any design's frame: up to TAIL_ROOM times
-        # its frequencies (EI x10 and a region's density down to the floor, 5 %, give at most 14x); a
+        # the block matrix's norm at the baseline, with room for the design box's frames (tail_room); a
         # doubling more than needed costs three 22 x 22 products and no accuracy
         base_a = np.array(ca.Function("a", [p], [a])(self.parameters_at_baseline()))
         d = balance(n, scale)
-        k = doublings(TAIL_ROOM * np.linalg.norm(base_a / d[:, None] * d[None, :], 1), tau)
+        k = doublings(self.tail_room() * np.linalg.norm(base_a / d[:, None] * d[None, :], 1), tau)
         return ca.Function("frame_tail", [p, y], [tail_integral(a, weight, y[:2 * n + 2], tau, scale, k)])
+
+    def tail_room(self) -> float:
+        """How much larger the tail's balanced system may be in the design box than at the baseline.
+
+        Its norm grows as the square of the frame's frequencies, which rise with EI and fall with the
+        density: the largest EI factor of the box over the baseline's, over the least density the box's
+        corners give anywhere (relative to the baseline's there), and the tension's bed (its mode as the
+        square root of the tension); twice that, for room.
+        """
+        b, v = self.baseline, self.design.variables
+        stiff = max([v[n][1] / b.factors[i] for i, n in enumerate(REGION_NAMES) if n in v] + [1.0])
+        u = np.linspace(-1.0, 1.0, 41)
+        shape = lambda c1, c2: 1.0 + c1 * u + c2 * 0.5 * (3 * u ** 2 - 1)  # noqa: E731 (density_floor_rows')
+        corners = [shape(c1, c2) for c1 in v.get("mass_tilt", (b.tilt,) * 2) for c2 in v.get("mass_ends", (b.ends,) * 2)]
+        light = min(float(np.min(np.maximum(c, DENSITY_FLOOR) / shape(b.tilt, b.ends))) for c in corners)
+        bed = max(1.0, v.get("string_tension_lb", (0.0, b.tension_lb))[1] / b.tension_lb)
+        return 2.0 * max(stiff / light, bed)
 
     def parameters_at_baseline(self) -> np.ndarray:
         """:meth:`parameters` of the baseline with the zone's first point's ``phi_p`` (numbers)."""

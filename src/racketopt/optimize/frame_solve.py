@@ -260,6 +260,12 @@ def verify_design(space: FrameSpace, optimum: dict, constraints: dict, v0: float
     return worst, held, model
 
 
+def split_held(space: FrameSpace, model: FrameModel, v0: float) -> bool:
+    """Whether the simulation hands a design over to the exact solution at every zone point at ``v0`` [m/s]:
+    what the NLP's closed-form tail assumed there (:meth:`.frame_nlp.FrameSpace.split_at` checks the baseline)."""
+    return not np.any(run_frame(model, space.zone(), v0).integrated)
+
+
 def solve_frame(cfg: Config, space: FrameSpace | None = None) -> FrameSolveResult:
     """Solve the frame design problem of ``cfg`` (``model.kind: frame`` with a ``design`` section).
 
@@ -271,6 +277,16 @@ def solve_frame(cfg: Config, space: FrameSpace | None = None) -> FrameSolveResul
     run = run_frame_problem(problem, design.constraints)
     v0 = cfg.params.v0
     worst, constraints, model = verify_design(space, run.optimum, design.constraints, v0)
+    settings = nlp_settings(space.split_at(v0))
+    if space.split_at(v0) and not split_held(space, model, v0):
+        # the optimum's ball or bed had not settled by the contact window's end, so the tail the NLP
+        # integrated in closed form was not the frame's there: solved again over the whole window
+        space.integrate_whole(v0)
+        problem = build_frame_problem(cfg, space)
+        run = run_frame_problem(problem, design.constraints)
+        worst, constraints, model = verify_design(space, run.optimum, design.constraints, v0)
+        settings = {**nlp_settings(False), "after_contact": "CVODES to the window's end (solved again: at the "
+                    "optimum with the tail in closed form the simulation did not hand over at every zone point)"}
     before = float(np.max(measures(run_frame(space.base, space.zone(), v0)).vibration))
     solved = run.solved and all(c[3] for c in constraints.values())
     status = ("optimal" if run.ipopt_status == "Solve_Succeeded" else "acceptable") if solved else "failed"
@@ -281,4 +297,4 @@ def solve_frame(cfg: Config, space: FrameSpace | None = None) -> FrameSolveResul
                                    lambda values: verify_design(space, values, design.constraints, v0))
     return FrameSolveResult(status, run.ipopt_status, run.iterations, run.seconds, space.names, check_baseline(space),
                             run.optimum, problem.worst_rms(run.t), worst, before, constraints, model, space.zone(),
-                            recipe, nlp_settings(space.split_at(v0)))
+                            recipe, settings)

@@ -3,7 +3,7 @@
 Once the ball is gone, frame, hand and bed are linear (the bed's cubic term dropped, as the
 simulation drops it: :data:`racketopt.simulation.frame_runs.LINEAR_TOLERANCE`), ``y' = A y``,
 and the integral of the squared handle vibration ``(e . y)^2`` over the rest of the window,
-of length ``tau``, is ``y1^T Q y1`` with the controllability-type Gramian
+of length ``tau``, is ``y1^T Q y1`` with the finite-horizon observability Gramian of the output ``w . y``
 
     Q(tau) = int_0^tau exp(A^T s) e e^T exp(A s) ds.
 

@@ -4,7 +4,7 @@ While the ball presses on the strings the equations are nonlinear (the ball's la
 stretch): CVODES integrates them from first touch over :data:`CONTACT_WINDOW`, one integrator
 per frame mapped over the impact points (``casadi.Function.map`` over threads; the mode values
 at the point are a parameter). Once the ball has left, frame, hand and bed are linear but for
-the bed's cubic term, whose share of the bed's force over its remaining oscillation is checked
+the bed's cubic term, whose share of the bed's force along that solution is checked
 below :data:`LINEAR_TOLERANCE` (else the point is integrated by CVODES to the end): the rest of
 the window is the exact solution of the linear system, stepped by its matrix exponential on
 the sample grid. A ball that would touch the strings again is integrated by CVODES to the end.
@@ -30,13 +30,12 @@ CHUNK = 81
 #: Time from first touch integrated by CVODES [s]: longer than the contacts at 5-60 m/s (a
 #: ball still on the strings then is integrated by CVODES to the end).
 CONTACT_WINDOW = 0.006
-#: The largest share of the bed's force the cubic term may have over the bed's oscillation when the linear
-#: solution takes over (:func:`_linear_share`; over the catalogue at 15-40 m/s at most 5.3 %, docs/frame.md).
-#: The error it makes is that of the measures, checked against CVODES over the whole window (3 catalogue
-#: frames x 15-40 m/s x 41 points, benchmarks/README.md run 7): the vibration within 2.2e-4 point by
-#: point where the share was 2-3 %, and at most 2e-3 anywhere (not where the share was largest), below the
-#: modal truncation's 4e-3; shock, e_A and contact time are the contact phase's, untouched. At 2 %
-#: (until run 7) up to 15 of 81 points just above 25 m/s (shares 2.0-2.3 %) took CVODES to the end.
+#: The largest share of the bed's force the cubic term may reach along the exact linear solution after the
+#: hand-over (:func:`_linear_share`), else the point is integrated by CVODES to the end. The error it makes
+#: is that of the measures, checked against CVODES over the whole window (the 8 catalogue frames x 15-40 m/s
+#: x 41 points, docs/frame.md section 4): the vibration within 2e-3 point by point, below the modal
+#: truncation's 4e-3; shock, e_A and contact time are the contact phase's, untouched. At 2 % (until run 7,
+#: the share at the hand-over's instant) up to 15 of 81 points just above 25 m/s took CVODES to the end.
 LINEAR_TOLERANCE = 5e-2
 
 
@@ -213,18 +212,16 @@ def _propagate(model: FrameModel, phi: np.ndarray, start: np.ndarray, steps: int
 
 
 def _linear_share(model: FrameModel, states: np.ndarray, phi: np.ndarray) -> np.ndarray:
-    """The cubic term's share of the bed's force over its oscillation from the states ``(points, states)``.
+    """The cubic term's largest share of the bed's force over the samples of ``states`` ``(points, states, samples)``.
 
-    ``k_3 A^2 / k_s`` with the amplitude ``A^2 = x^2 + (x' / omega_s)^2`` of the bed's stretch x
-    against the frame, omega_s its mode on a rigid frame: not the share at that instant, which a bed
-    passing through its rest position at the hand-over would show as none (on the catalogue frames at
-    40 m/s the instant's share was 2.4 % where the oscillation's was 4.3 %).
+    ``k_3 max_t x(t)^2 / k_s``, x the bed's stretch against the frame, taken along the exact linear
+    solution after the hand-over: energy the frame hands back to the bed can stretch it further after
+    the hand-over than at it (on the catalogue at 40 m/s the share grew from 2.3 % at 6 ms to 4.6 %
+    later), and a bed passing its rest position at the hand-over shows none at that instant.
     """
     n = model.dynamics.n
-    x = states[:, 2 * n] - np.einsum("pi,ip->p", states[:, :n], phi)
-    rate = states[:, 2 * n + 1] - np.einsum("pi,ip->p", states[:, n:2 * n], phi)
-    bed = model.bed
-    return bed.cubic * (x ** 2 + rate ** 2 * bed.mass / bed.stiffness) / bed.stiffness
+    x = states[:, 2 * n] - np.einsum("pis,ip->ps", states[:, :n], phi)
+    return model.bed.cubic * np.max(x ** 2, axis=1) / model.bed.stiffness
 
 
 def run_frame(model: FrameModel, positions, v0, threads: int = 2, keep_states: bool = False) -> FrameRuns:
@@ -254,12 +251,13 @@ def run_frame(model: FrameModel, positions, v0, threads: int = 2, keep_states: b
         gap = end[:, -2] - end[:, 2 * n]                            # ball minus bed: < 0 once it has left
         # (a bed ringing faster than the ball leaves may be moving toward it then: the propagation says
         # whether it reaches the ball, below; that alone had sent a sixth of a face to CVODES to the end)
-        ok = (gap < 0) & (_linear_share(model, end, phi) < LINEAR_TOLERANCE)
+        ok = gap < 0
         rest = np.zeros((len(positions), dyn.n_states, total - first + 1))
         if np.any(ok):
             rest[ok] = _propagate(model, phi[:, ok], end[ok], total - first)
-            again = np.any(rest[ok, -2, :] - rest[ok, 2 * n, :] > 0, axis=1)
-            ok[np.flatnonzero(ok)[again]] = False
+            again = np.any(rest[ok, -2, :] - rest[ok, 2 * n, :] > 0, axis=1)      # the ball touched again
+            stretched = _linear_share(model, rest[ok], phi[:, ok]) >= LINEAR_TOLERANCE
+            ok[np.flatnonzero(ok)[again | stretched]] = False
         bad = ~ok
         if np.any(bad):
             rest[bad] = _integrate(model, phi[:, bad], speeds[bad], total, threads)[:, :, first:]
