@@ -132,6 +132,7 @@ def test_a_solve_whose_optimum_the_simulation_does_not_hand_over_is_solved_again
     space = frame_solve.check_design(cfg)
     assert real(space, space.base, cfg.params.v0)                          # the real check, on the baseline
     monkeypatch.setattr(frame_runs, "LINEAR_TOLERANCE", 0.0)
+    space = frame_solve.check_design(cfg)                                  # (a space runs a frame's zone once)
     assert not real(space, space.base, cfg.params.v0)
 
 

@@ -32,7 +32,6 @@ from ..errors import IntegrationError, Interrupted
 from ..optimize.frame_nlp import nlp_settings
 from ..optimize.frame_solve import (FrameProblem, FrameRun, bench_numbers, build_frame_problem, check_design,
                                     run_frame_problem, split_held, verify_design)
-from ..simulation.frame_runs import run_frame
 from .points import Front, FrontPoint, point_text
 from .rules import finite_difference_slopes, mark_dominance
 
@@ -142,7 +141,7 @@ def frame_front(cfg: Config, log=print, space=None) -> Front:
     mark_dominance(points, better)
     finite_difference_slopes(points)
     base = space.base
-    base_worst = float(np.max(measures(run_frame(base, space.zone(), cfg.params.v0)).vibration))
+    base_worst = float(np.max(measures(space.zone_runs(base, cfg.params.v0)).vibration))
     at_base = {**bench_numbers(base), "lead_total_g": 0.0}   # the baseline carries none of the design's lead
     return Front(cfg, bound, record, better, points, base_worst, at_base[name], OBJECTIVE_UNIT,
                  FRAME_CONSTRAINTS[name], time.perf_counter() - t0,

@@ -126,6 +126,7 @@ class FrameSpace:
         self.c_struct = np.diag(2 * base.setup.damping_ratio * self.modes.omega)
         self.hand_row = self.modes.at([HAND_POINT])[0]
         self._split: dict[float, bool] = {}
+        self._zone_runs: dict[tuple[int, float], tuple[FrameModel, object]] = {}
         self.bed_per_lb = string_bed_stiffness(1.0, base.sheet.head_size_in2, base.sheet.mains, base.sheet.crosses)
         # rigid-body moments of each density part and of the lead (about the butt)
         self.moments = [mass_moments(assemble(nodes, density_of(k), zero)) for k in range(3)]
@@ -209,9 +210,17 @@ class FrameSpace:
         integrates the whole window. The verification runs the optimum's own frame either way.
         """
         if v0 not in self._split:
-            runs = run_frame(self.base, self.zone(), v0)
+            runs = self.zone_runs(self.base, v0)
             self._split[v0] = bool(self.base.setup.window > CONTACT_WINDOW and not np.any(runs.integrated))
         return self._split[v0]
+
+    def zone_runs(self, model: FrameModel, v0: float):
+        """``run_frame`` of a frame of this space at the zone's points at ``v0`` [m/s], run once per frame: the
+        split, the verification, its hand-over check and the baseline's numbers all read the same runs."""
+        key = (id(model), v0)
+        if key not in self._zone_runs:
+            self._zone_runs[key] = (model, run_frame(model, self.zone(), v0))   # (the model kept: its id stays its)
+        return self._zone_runs[key][1]
 
     def integrate_whole(self, v0: float) -> None:
         """Integrate the whole window by CVODES at ``v0`` [m/s] from now on (:meth:`split_at` False)."""
@@ -246,7 +255,6 @@ class FrameSpace:
         qdd = ca.mtimes(m_inv, -ca.mtimes(k_r, q) - ca.mtimes(ca.DM(self.c_struct + self.c_hand), qd) + phi * fs)
         rhs = ca.vertcat(qd, qdd, vs, (fb - fs) / m_bed, vb, -fb / law.mass)
         vib = ca.dot(row, qd)
-        setup = self.base.setup
         opts = {"abstol": NLP_ATOL, "reltol": NLP_RTOL, "max_num_steps": 200_000, **NLP_METHOD,
                 "disable_internal_warnings": True, "show_eval_warnings": False}
         return ca.integrator("frame_design", "cvodes", {"x": y, "p": p, "ode": rhs, "quad": vib ** 2},
@@ -295,10 +303,10 @@ class FrameSpace:
         """
         b, v = self.baseline, self.design.variables
         stiff = max([v[n][1] / b.factors[i] for i, n in enumerate(REGION_NAMES) if n in v] + [1.0])
-        u = np.linspace(-1.0, 1.0, 41)
-        shape = lambda c1, c2: 1.0 + c1 * u + c2 * 0.5 * (3 * u ** 2 - 1)  # noqa: E731 (density_floor_rows')
-        corners = [shape(c1, c2) for c1 in v.get("mass_tilt", (b.tilt,) * 2) for c2 in v.get("mass_ends", (b.ends,) * 2)]
-        light = min(float(np.min(np.maximum(c, DENSITY_FLOOR) / shape(b.tilt, b.ends))) for c in corners)
+        base = np.array(self.density_floor_rows({}))
+        corners = [np.array(self.density_floor_rows({"mass_tilt": c1, "mass_ends": c2}))
+                   for c1 in v.get("mass_tilt", (b.tilt,) * 2) for c2 in v.get("mass_ends", (b.ends,) * 2)]
+        light = min(float(np.min(np.maximum(c, DENSITY_FLOOR) / base)) for c in corners)
         bed = max(1.0, v.get("string_tension_lb", (0.0, b.tension_lb))[1] / b.tension_lb)
         return 2.0 * max(stiff / light, bed)
 

@@ -23,7 +23,6 @@ from ..config.customise import lead_positions
 from ..config.schema import Config
 from ..errors import BadInput
 from ..model.frame.model import FrameModel
-from ..simulation.frame_runs import run_frame
 from ..simulation.numeric import native_call
 from .frame_nlp import DENSITY_FLOOR, FrameSpace, nlp_settings
 from .frame_recipe import FrameRecipe, bench_constraints, make_frame_recipe
@@ -254,7 +253,7 @@ def verify_design(space: FrameSpace, optimum: dict, constraints: dict, v0: float
         constraint (bench units); the frame.
     """
     model = space.model_at(optimum)
-    worst = float(np.max(measures(run_frame(model, space.zone(), v0)).vibration))
+    worst = float(np.max(measures(space.zone_runs(model, v0)).vibration))
     numbers = {**bench_numbers(model), "lead_total_g": float(sum(optimum.get(n, 0.0) for n in space.lead_at))}
     held = {name: (numbers[name], a, b, bool(a <= numbers[name] <= b)) for name, (a, b) in constraints.items()}
     return worst, held, model
@@ -263,7 +262,7 @@ def verify_design(space: FrameSpace, optimum: dict, constraints: dict, v0: float
 def split_held(space: FrameSpace, model: FrameModel, v0: float) -> bool:
     """Whether the simulation hands a design over to the exact solution at every zone point at ``v0`` [m/s]:
     what the NLP's closed-form tail assumed there (:meth:`.frame_nlp.FrameSpace.split_at` checks the baseline)."""
-    return not np.any(run_frame(model, space.zone(), v0).integrated)
+    return not np.any(space.zone_runs(model, v0).integrated)
 
 
 def solve_frame(cfg: Config, space: FrameSpace | None = None) -> FrameSolveResult:
@@ -287,7 +286,7 @@ def solve_frame(cfg: Config, space: FrameSpace | None = None) -> FrameSolveResul
         worst, constraints, model = verify_design(space, run.optimum, design.constraints, v0)
         settings = {**nlp_settings(False), "after_contact": "CVODES to the window's end (solved again: at the "
                     "optimum with the tail in closed form the simulation did not hand over at every zone point)"}
-    before = float(np.max(measures(run_frame(space.base, space.zone(), v0)).vibration))
+    before = float(np.max(measures(space.zone_runs(space.base, v0)).vibration))
     solved = run.solved and all(c[3] for c in constraints.values())
     status = ("optimal" if run.ipopt_status == "Solve_Succeeded" else "acceptable") if solved else "failed"
     recipe = None
