@@ -151,6 +151,8 @@ BAD = [
     ("unknown key", "elements: 34\nmodes: 6  #<-", "model.frame.modes"),
     ("hand not a choice", "hand: left  #<-", "model.frame.hand"),
     ("hand a number", "hand: 1  #<-", "model.frame.hand"),
+    ("contact not a choice", "contact: rk4  #<-", "model.frame.contact"),
+    ("contact a number", "contact: 2  #<-", "model.frame.contact"),
     ("elements below 8", "elements: 7  #<-", "model.frame.elements"),
     ("elements above 200", "elements: 201  #<-", "model.frame.elements"),
     ("elements 1e9", "elements: 1.0e+9  #<-", "model.frame.elements"),

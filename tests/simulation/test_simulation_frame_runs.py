@@ -1,4 +1,4 @@
-"""Frame impacts against conservation laws, and the exact post-contact solution against CVODES."""
+"""Frame impacts against conservation laws, and the exact post-contact solution against the nonlinear run to the end."""
 
 import dataclasses
 
@@ -63,7 +63,8 @@ def test_without_losses_energy_is_conserved(frame_config):
     energy = linear + 0.25 * lossless.bed.cubic * x ** 4
     e0 = 0.5 * lossless.ball.mass * 25.0 ** 2
     switch = int(round(frame_runs.CONTACT_WINDOW / (runs.t[1] - runs.t[0])))
-    # CVODES while the ball is on: the whole energy, cubic term included
+    # the collocation while the ball is on: the whole energy, cubic term included (5.5e-7 of it is lost where
+    # this ball without a dashpot leaves, its force going to zero as d^1.5; a real ball's crosses zero linearly)
     assert np.max(np.abs(energy[:, :switch + 1] - e0)) < 1e-6 * e0
     # the exact linear solution after: its own energy (the cubic term is dropped) to rounding; a bed that
     # no dashpot calms keeps ringing near the tip, its cubic term over the tolerance: CVODES to the end,
@@ -74,7 +75,7 @@ def test_without_losses_energy_is_conserved(frame_config):
     assert np.max(np.abs(energy[0] - e0)) < 1e-6 * e0
 
 
-def test_exact_solution_after_release_agrees_with_cvodes_to_the_end(frame_pure_drive, monkeypatch):
+def test_exact_solution_after_release_agrees_with_the_nonlinear_run_to_the_end(frame_pure_drive, monkeypatch):
     from racketopt.analysis.frame_measures import measures
     xs = frame_pure_drive.sheet.length - np.linspace(0.04, 0.34, 7)
     split = measures(run_frame(frame_pure_drive, xs, 15.0))
@@ -108,12 +109,14 @@ def test_contact_force_never_pulls(frame_pure_drive):
 def test_one_impact_is_the_same_alone_as_among_others(frame_pure_drive, monkeypatch):
     # the points are mapped in chunks of at most CHUNK: fewer points than a chunk are mapped as they are,
     # more are cut into chunks (the last one padded); each point's run is the same either way, to the
-    # integration's tolerance (rtol 1e-7: CVODES' steps differ by the size of the map, not its answer)
-    x = frame_pure_drive.sheet.length - np.array([0.17, 0.08, 0.25])
-    alone = run_frame(frame_pure_drive, x[:1], 20.0)
-    together = run_frame(frame_pure_drive, x, 20.0)
+    # integration's tolerance (rtol 1e-7: CVODES' steps differ by the size of the map, not its answer);
+    # CVODES in the contact phase (the collocation's own test: test_simulation_frame_contact.py)
+    model = dataclasses.replace(frame_pure_drive, setup=dataclasses.replace(frame_pure_drive.setup, contact="cvodes"))
+    x = model.sheet.length - np.array([0.17, 0.08, 0.25])
+    alone = run_frame(model, x[:1], 20.0)
+    together = run_frame(model, x, 20.0)
     monkeypatch.setattr(frame_runs, "CHUNK", 2)                       # chunks of 2: one full, one padded
-    chunked = run_frame(frame_pure_drive, x, 20.0)
+    chunked = run_frame(model, x, 20.0)
     for name, out in together.outputs.items():
         scale = np.max(np.abs(out))
         assert np.max(np.abs(alone.outputs[name][0] - out[0])) < 1e-6 * scale, name
@@ -142,12 +145,13 @@ def test_a_ball_speed_per_point_gives_each_point_its_own_run(frame_pure_drive):
     assert m.e_apparent[1] != pytest.approx(m.e_apparent[2], rel=1e-3)  # the ball law is not linear in v0
 
 
-def test_above_25_m_s_the_linear_solution_takes_over_and_agrees_with_cvodes_to_the_end(frame_pure_drive,
-                                                                                     monkeypatch):
+def test_above_25_m_s_the_linear_solution_takes_over_and_agrees_with_the_nonlinear_run_to_the_end(frame_pure_drive,
+                                                                                                 monkeypatch):
     """At 30 m/s the bed's cubic term carries 2-3 % of its force when the ball has left, mid-face: the
     exact linear solution takes over there (under the 2 % of earlier runs, CVODES ran those points to
-    the end at three times the cost), and the measures are CVODES's to the end within the model's own
-    error (the vibration point by point within 1e-3; the modal truncation's is 4e-3)."""
+    the end at three times the cost), and the measures are those of the nonlinear model integrated to the end
+    (the collocation over the whole window) within the model's own error (the vibration point by point within
+    1e-3; the modal truncation's is 4e-3); the contact phase is the same run, so the rest to 1e-9."""
     from racketopt.analysis.frame_measures import measures
     xs = frame_pure_drive.sheet.length - np.linspace(0.10, 0.25, 7)
     runs = run_frame(frame_pure_drive, xs, 30.0, keep_states=True)

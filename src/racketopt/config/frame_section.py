@@ -15,6 +15,8 @@ key                    meaning                                                  
 ``window_ms``          the window over which the handle's vibration is read       30 ms
 ``samples``            output samples over the window                            1500
 ``rtol``, ``atol``     CVODES tolerances (atol in the states' SI units)           1e-7, 1e-10
+``contact``            the contact phase's integrator: ``collocation`` (the      collocation
+                       frame's modes exact, 20 µs steps) or ``cvodes``
 ``hand_stiffness``     the grip's total stiffness [N/m] (docs/frame.md, sec. 3)   2e4
 ``hand_damping``       the grip's total damping [N s/m]                           60
 =====================  =========================================================  ===========
@@ -50,8 +52,10 @@ from .yamltree import Tree, choice, number, section
 
 KINDS = ("lumped", "frame")
 HANDS = ("held", "free")
+#: Integrators of the contact phase (docs/frame.md, section 4): exponential collocation, or CVODES.
+CONTACT_INTEGRATORS = ("collocation", "cvodes")
 FRAME_KEYS = ("hand", "elements", "bending_modes", "damping_ratio", "stiffness_factors", "window_ms", "samples",
-              "rtol", "atol", "hand_stiffness", "hand_damping")
+              "rtol", "atol", "contact", "hand_stiffness", "hand_damping")
 REGIONS = ("handle", "throat", "head")
 #: Ball speeds [m/s] the frame model takes (the module's notes).
 FRAME_V0 = (1.0, 80.0)
@@ -89,6 +93,8 @@ class FrameSetup:
         Output intervals over the window.
     rtol, atol : float
         CVODES tolerances (atol in the states' SI units).
+    contact : str
+        The contact phase's integrator, one of :data:`CONTACT_INTEGRATORS`.
     hand_stiffness, hand_damping : float
         The grip's total stiffness [N/m] and damping [N s/m] (used when ``hand`` is ``held``).
     """
@@ -102,6 +108,7 @@ class FrameSetup:
     samples: int = 1500
     rtol: float = 1e-7
     atol: float = 1e-10
+    contact: str = "collocation"
     hand_stiffness: float = HAND_STIFFNESS
     hand_damping: float = HAND_DAMPING
 
@@ -217,6 +224,7 @@ def parse_frame(tree: Tree, model: dict, kind: str) -> FrameSetup | None:
         samples=samples,
         rtol=number(tree, "model.frame.rtol", f.get("rtol", d.rtol), minimum=1e-14, maximum=1e-2),
         atol=number(tree, "model.frame.atol", f.get("atol", d.atol), minimum=1e-16, maximum=1e-3),
+        contact=choice(tree, "model.frame.contact", f.get("contact", d.contact), CONTACT_INTEGRATORS),
         hand_stiffness=number(tree, "model.frame.hand_stiffness", f.get("hand_stiffness", d.hand_stiffness),
                               minimum=HAND_STIFFNESS_RANGE[0], maximum=HAND_STIFFNESS_RANGE[1]),
         hand_damping=number(tree, "model.frame.hand_damping", f.get("hand_damping", d.hand_damping),

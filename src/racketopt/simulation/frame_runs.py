@@ -22,6 +22,7 @@ from scipy.linalg import expm
 from ..errors import IntegrationError
 from ..model.frame.dynamics import OUTPUT_NAMES
 from ..model.frame.model import FrameModel
+from .frame_contact import contact_states, free_systems
 from .interrupts import interruptible
 from .numeric import quiet_native_output
 
@@ -141,29 +142,6 @@ def _call_into_numpy(runner: ca.Function, phi: np.ndarray, speeds: np.ndarray, n
     return states.transpose(0, 2, 1)
 
 
-def _free_system(model: FrameModel, phi_p: np.ndarray) -> np.ndarray:
-    """The linear system of frame, hand and bed with the ball gone (the bed's cubic term dropped).
-
-    States ``[eta, eta', z_s, z_s']``; ``A`` of ``y' = A y``.
-    """
-    dyn = model.dynamics
-    n = dyn.n
-    kb, cb, ms = model.bed.stiffness, model.bed.damping, model.bed.mass
-    pp = np.outer(phi_p, phi_p)
-    a = np.zeros((2 * n + 2, 2 * n + 2))
-    a[:n, n:2 * n] = np.eye(n)
-    a[n:2 * n, :n] = -dyn.stiffness - kb * pp
-    a[n:2 * n, n:2 * n] = -dyn.damping - cb * pp
-    a[n:2 * n, 2 * n] = kb * phi_p
-    a[n:2 * n, 2 * n + 1] = cb * phi_p
-    a[2 * n, 2 * n + 1] = 1.0
-    a[2 * n + 1, :n] = kb * phi_p / ms
-    a[2 * n + 1, n:2 * n] = cb * phi_p / ms
-    a[2 * n + 1, 2 * n] = -kb / ms
-    a[2 * n + 1, 2 * n + 1] = -cb / ms
-    return a
-
-
 def _exp_grid(lam: np.ndarray, dt: float, steps: int) -> np.ndarray:
     """``exp(lam k dt)`` for ``k = 0 .. steps``, as ``(points, lin, steps + 1)``.
 
@@ -178,7 +156,23 @@ def _exp_grid(lam: np.ndarray, dt: float, steps: int) -> np.ndarray:
     return (coarse[:, :, :, None] * fine[:, :, None, :]).reshape(*lam.shape, c * b)[:, :, :steps + 1]
 
 
-def _propagate(model: FrameModel, phi: np.ndarray, start: np.ndarray, steps: int) -> np.ndarray:
+def _one_of_each_pair(lam: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The eigenvalues with ``Im >= 0`` ``(points, k)`` and their weights ``(points, states, k)``, doubled when complex.
+
+    A real system's eigenvalues come in conjugate pairs (LAPACK returns them exactly so), and so do
+    their terms ``w exp(lam t)``: the real part of the sum is twice that of one of each pair, plus the
+    real eigenvalues' own, which halves the exact solution's exponentials and products. Points with
+    fewer kept eigenvalues are padded with a zero weight.
+    """
+    kept = lam.imag >= 0
+    order = np.argsort(~kept, axis=1, kind="stable")[:, :int(kept.sum(axis=1).max())]
+    factor = np.take_along_axis(np.where(lam.imag > 0, 2.0, 1.0) * kept, order, axis=1)
+    return (np.take_along_axis(lam, order, axis=1),
+            np.take_along_axis(weights, order[:, None, :], axis=2) * factor[:, None, :])
+
+
+def _propagate(model: FrameModel, phi: np.ndarray, start: np.ndarray, steps: int,
+               out: np.ndarray | None = None) -> np.ndarray:
     """The exact solution after the ball has left: states ``(points, states, steps + 1)`` from ``start``.
 
     With the hand the linear system has no zero eigenvalue and is diagonalised,
@@ -190,25 +184,27 @@ def _propagate(model: FrameModel, phi: np.ndarray, start: np.ndarray, steps: int
     dt = model.setup.window / model.setup.samples
     points = start.shape[0]
     lin = 2 * n + 2
-    systems = np.stack([_free_system(model, phi[:, i]) for i in range(points)])
-    y = np.empty((points, lin, steps + 1))
+    systems = free_systems(model, phi)
+    full = np.empty((points, lin + 2, steps + 1)) if out is None else out
+    y = full[:, :lin]
     y0 = start[:, :lin]
     if model.grip is not None:
         lam, vec = np.linalg.eig(systems)
         coef = np.linalg.solve(vec, y0[:, :, None].astype(complex))[:, :, 0]       # (points, lin)
         # Re((V diag(c)) exp(L t)) as two real batched products: the three-operand einsum took 4 ms a
         # point, a complex product as long again where OpenBLAS threads it on a busy machine
-        weights, waves = vec * coef[:, None, :], _exp_grid(lam, dt, steps)
-        y[:] = np.matmul(weights.real, waves.real) - np.matmul(weights.imag, waves.imag)
+        lam, weights = _one_of_each_pair(lam, vec * coef[:, None, :])
+        waves = _exp_grid(lam, dt, steps)
+        np.matmul(weights.real, waves.real, out=y)
+        y -= np.matmul(weights.imag, waves.imag)
     else:
         step = expm(systems * dt)
         y[:, :, 0] = y0
         for k in range(steps):
             y[:, :, k + 1] = np.einsum("pij,pj->pi", step, y[:, :, k])
-    ball = np.empty((points, 2, steps + 1))
-    ball[:, 1, :] = start[:, -1:]
-    ball[:, 0, :] = start[:, -2:-1] + start[:, -1:] * dt * np.arange(steps + 1)
-    return np.concatenate([y, ball], axis=1)
+    full[:, -1, :] = start[:, -1:]                                 # the ball in flight
+    full[:, -2, :] = start[:, -2:-1] + start[:, -1:] * dt * np.arange(steps + 1)
+    return full
 
 
 def _linear_share(model: FrameModel, states: np.ndarray, phi: np.ndarray) -> np.ndarray:
@@ -244,25 +240,35 @@ def run_frame(model: FrameModel, positions, v0, threads: int = 2, keep_states: b
     phi = model.impact_modes.at(positions).T                        # (modes, points)
     total = setup.samples
     first = min(total, int(np.ceil(CONTACT_WINDOW / (setup.window / total))))
-    states = _integrate(model, phi, speeds, first, threads)
-    integrated = np.zeros(len(positions), dtype=bool)
+    if setup.contact == "cvodes":
+        contact, failed = _integrate(model, phi, speeds, first, threads), np.zeros(len(positions), dtype=bool)
+    else:
+        contact, failed = contact_states(model, phi, speeds, first)
+    integrated = failed.copy()
+    states = contact
     if first < total:
-        end = states[:, :, -1]
+        states = np.empty((len(positions), dyn.n_states, total + 1))
+        states[:, :, :first + 1] = contact
+        end = contact[:, :, -1]
         gap = end[:, -2] - end[:, 2 * n]                            # ball minus bed: < 0 once it has left
         # (a bed ringing faster than the ball leaves may be moving toward it then: the propagation says
         # whether it reaches the ball, below; that alone had sent a sixth of a face to CVODES to the end)
-        ok = gap < 0
-        rest = np.zeros((len(positions), dyn.n_states, total - first + 1))
+        ok = (gap < 0) & ~failed
         if np.any(ok):
-            rest[ok] = _propagate(model, phi[:, ok], end[ok], total - first)
-            again = np.any(rest[ok, -2, :] - rest[ok, 2 * n, :] > 0, axis=1)      # the ball touched again
-            stretched = _linear_share(model, rest[ok], phi[:, ok]) >= LINEAR_TOLERANCE
+            every = bool(np.all(ok))                                  # then the tail is written in place
+            rest = _propagate(model, phi[:, ok], end[ok], total - first, states[:, :, first:] if every else None)
+            if not every:
+                states[ok, :, first:] = rest
+            states[:, :, first] = end                                 # the hand-over's own state, not its rounding
+            again = np.any(rest[:, -2, :] - rest[:, 2 * n, :] > 0, axis=1)         # the ball touched again
+            stretched = _linear_share(model, rest, phi[:, ok]) >= LINEAR_TOLERANCE
             ok[np.flatnonzero(ok)[again | stretched]] = False
         bad = ~ok
         if np.any(bad):
-            rest[bad] = _integrate(model, phi[:, bad], speeds[bad], total, threads)[:, :, first:]
+            states[bad] = _integrate(model, phi[:, bad], speeds[bad], total, threads)
             integrated = bad
-        states = np.concatenate([states, rest[:, :, 1:]], axis=2)
+    elif np.any(failed):
+        states[failed] = _integrate(model, phi[:, failed], speeds[failed], total, threads)
     data = dyn.sampled_outputs(states, phi)
     if not np.all(np.isfinite(data)):
         raise IntegrationError("NaN", "the frame's run produced non-finite values", f"v0 = {_speeds_text(speeds)}")

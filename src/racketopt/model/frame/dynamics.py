@@ -124,17 +124,17 @@ class FrameDynamics:
         dp = np.maximum(d, 0.0)
         unclipped = np.where(d > 0, law.stiffness * dp ** law.exponent
                              + law.damping * dp ** law.damping_exponent * d_rate, d)
-        wp = np.einsum("pis,ip->ps", eta, phi_p)
-        wp_d = np.einsum("pis,ip->ps", eta_d, phi_p)
+        at_point = phi_p.T[:, None, :]                                # (points, 1, modes): matmul, not einsum
+        wp, wp_d = (at_point @ eta)[:, 0], (at_point @ eta_d)[:, 0]
         fs = self.bed.force(zs - wp, vs - wp_d)
-        eta_dd = (-np.einsum("ij,pjs->pis", self.stiffness, eta) - np.einsum("ij,pjs->pis", self.damping, eta_d)
-                  + phi_p.T[:, :, None] * fs[:, None, :])
+        # only the rigid motions' accelerations are read (the shock)
+        rigid_dd = -(self.stiffness[:2] @ eta) - (self.damping[:2] @ eta_d) + phi_p.T[:, :2, None] * fs[:, None, :]
         at_hand = self.modes.at([self.hand_point])[0]
-        vib = np.einsum("i,pis->ps", at_hand[2:], eta_d[:, 2:])
-        rigid_acc = np.einsum("i,pis->ps", at_hand[:2], eta_dd[:, :2])
-        hand = np.einsum("i,pis->ps", self.hand_rows[0], eta) + np.einsum("i,pis->ps", self.hand_rows[1], eta_d)
+        vib = at_hand[2:] @ eta_d[:, 2:]
+        rigid_acc = at_hand[:2] @ rigid_dd
+        hand = self.hand_rows[0] @ eta + self.hand_rows[1] @ eta_d
         om2 = self.modes.omega[2:] ** 2
-        energy = 0.5 * (np.sum(eta_d[:, 2:] ** 2, axis=1) + np.einsum("i,pis->ps", om2, eta[:, 2:] ** 2))
+        energy = 0.5 * (np.sum(eta_d[:, 2:] ** 2, axis=1) + om2 @ eta[:, 2:] ** 2)
         return np.stack([np.maximum(unclipped, 0.0), unclipped, vb, vib, rigid_acc, hand, energy])
 
     def functions(self) -> tuple[ca.Function, ca.Function]:
