@@ -19,6 +19,7 @@ from ..errors import IntegrationError
 from ..io.files import plain, write_columns, write_json
 from ..io.record import provenance
 from ..model.frame.model import FrameModel
+from ..simulation.frame_runs import integration_of
 from .frame_measures import MEASURES
 from .frame_study import FrameSweep, frame_impact, frame_of, frame_sweep
 
@@ -37,7 +38,7 @@ def frame_record(cfg: Config, model: FrameModel, **extra) -> dict:
         "stiffness_scale_Nm2": model.shape.stiffness_scale,
         "stiffness_factors": dict(zip(REGIONS, model.shape.region_factors)),
         "density_coefficients": list(model.shape.density_coefficients),
-        "integrator": "cvodes (while the ball is on the strings), exact linear solution after"}, **extra)
+        "integrator": integration_of(model.setup)}, **extra)
 
 
 def _cm(model: FrameModel, x) -> dict:

@@ -22,7 +22,7 @@ from scipy.linalg import expm
 from ..errors import IntegrationError
 from ..model.frame.dynamics import OUTPUT_NAMES
 from ..model.frame.model import FrameModel
-from .frame_contact import contact_states, free_systems
+from .frame_contact import MAX_STEP, contact_states, free_systems
 from .interrupts import interruptible
 from .numeric import quiet_native_output
 
@@ -38,6 +38,17 @@ CONTACT_WINDOW = 0.006
 #: truncation's 4e-3; shock, e_A and contact time are the contact phase's, untouched. At 2 % (until run 7,
 #: the share at the hand-over's instant) up to 15 of 81 points just above 25 m/s took CVODES to the end.
 LINEAR_TOLERANCE = 5e-2
+
+
+def integration_of(setup) -> str:
+    """How :func:`run_frame` integrates with ``setup`` (a :class:`~racketopt.config.frame_section.FrameSetup`),
+    in words for a result's provenance."""
+    contact = (f"exponential collocation (nodes 0, 1/2, 1; steps of at most {MAX_STEP * 1e6:g} us, the first "
+               f"graded; the frame's modes exact)" if setup.contact == "collocation"
+               else f"cvodes (rtol {setup.rtol:g}, atol {setup.atol:g})")
+    return (f"{contact} over the first {CONTACT_WINDOW * 1e3:g} ms from first touch, the exact linear solution after "
+            f"(the bed's cubic term under {LINEAR_TOLERANCE:g} of its force); a point not handed over (a second touch, "
+            f"the cubic term above it, a collocation step Newton could not solve) by cvodes over the whole window")
 
 
 @dataclass(frozen=True)
