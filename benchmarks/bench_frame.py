@@ -3,14 +3,18 @@
 The case: the Babolat Pure Drive 2021 catalogue config
 (``configs/rackets/babolat_pure_drive_2021.yaml``) with ``model.kind: frame`` and the
 ``model.frame`` defaults (hand held, 34 elements, 6 bending modes, a 30 ms window of 1500
-intervals = 1501 samples, rtol 1e-7, atol 1e-10), ball at the config's 25 m/s on a stationary
-racket, 81 points over the strung face (``racketopt.analysis.frame_study.frame_sweep``).
+intervals = 1501 samples, the contact phase by exponential collocation; CVODES's rtol 1e-7,
+atol 1e-10), ball at the config's 25 m/s on a stationary racket, 81 points over the strung
+face (``racketopt.analysis.frame_study.frame_sweep``).
 
 1. **frame vs lumped**: the frame sweep (model and CasADi integrator built beforehand, their
    build times reported on their own, as is the first sweep) against the lumped model's
    81-point sweet-spot curve of the same catalogue config (``curve_for_config``, as
    ``bench_sweep.py`` times the lumped curve). The runs alternate, so a change of the
-   machine's load hits both alike. The CVODES contact phase of the sweep is timed alone too.
+   machine's load hits both alike. The contact phase is timed alone too, by the collocation
+   (``frame_contact.contact_states``) and by CVODES (``frame_runs._integrate``, the mapped
+   integrator), and the whole sweep with ``model.frame.contact: cvodes``; both against CVODES at
+   rtol 1e-11, atol 1e-14 over the 81 points.
 2. **frame vs scipy**: what a user would write instead: the same modal equations in numpy
    (stiffness, damping and hand from ``FrameDynamics``, the bed's ``k x + k3 x^3 + c x'``, the
    ball's ``max(0, k d^n + c d^m d')``), ``solve_ivp`` (LSODA by default; rtol 1e-7,
@@ -20,10 +24,11 @@ racket, 81 points over the strung face (``racketopt.analysis.frame_study.frame_s
    contact time to 1e-5), then compared over all 81.
 3. **truncation**: the sweep with ``model.frame.bending_modes`` 6 (default) against 30: time
    (the 30-mode integrator built beforehand) and the largest relative change of each measure.
-4. **contact window**: CVODES over the contact only, the exact linear solution after
-   (``frame_runs.CONTACT_WINDOW`` = 6 ms, the default) against CVODES over the whole window
-   (``CONTACT_WINDOW = 1.0``, ``_runner``'s cache cleared): time and agreement.
-5. **threads**: the sweep with 1 and 2 threads (``casadi.Function.map`` over threads).
+4. **contact window**: the nonlinear model over the contact only, the exact linear solution after
+   (``frame_runs.CONTACT_WINDOW`` = 6 ms, the default) against the nonlinear model over the whole
+   window (``CONTACT_WINDOW = 1.0``: the collocation to the end): time and agreement.
+5. **threads**: the sweep with 1 and 2 threads (``casadi.Function.map`` over threads: only the
+   points CVODES integrates use them; the collocation is numpy's, one thread).
 
 Every timing is best and median of ``--repeat`` calls (default 5) after one warm-up, alternating
 with its reference (the 6-mode, 2-thread sweep) call for call, except the scipy loop and the
@@ -57,6 +62,7 @@ from racketopt.analysis.frame_study import frame_of, frame_sweep, strung_face
 from racketopt.analysis.sweetspot import curve_for_config
 from racketopt.simulation import frame_runs
 from racketopt.model.frame.dynamics import OUTPUT_NAMES
+from racketopt.simulation.frame_contact import contact_states
 from racketopt.simulation.frame_runs import FrameRuns, run_frame
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -213,7 +219,8 @@ def main(argv=None) -> int:
     fs = cfg.frame
     print(f"case: {CONFIG.name}, model.kind frame, hand {fs.hand}, {fs.elements} elements, {fs.bending_modes} "
           f"bending modes, v0 {v0:g} m/s, {POINTS} points over the strung face {low:.4f}-{high:.4f} m from the "
-          f"butt, window {fs.window * 1e3:g} ms / {fs.samples + 1} samples, rtol {fs.rtol:g}, atol {fs.atol:g}, "
+          f"butt, window {fs.window * 1e3:g} ms / {fs.samples + 1} samples, contact {fs.contact}, rtol {fs.rtol:g}, "
+          f"atol {fs.atol:g}, "
           f"CONTACT_WINDOW {frame_runs.CONTACT_WINDOW * 1e3:g} ms, {THREADS} threads")
     ls = lumped_cfg.settings
     print(f"lumped: the same config's curve_for_config ({lumped_cfg.sweep.points} points, "
@@ -226,21 +233,35 @@ def main(argv=None) -> int:
 
     # ---- 1. frame vs lumped
     dt = fs.window / fs.samples
-    first = min(fs.samples, int(np.ceil(frame_runs.CONTACT_WINDOW / dt)))   # samples integrated by CVODES
+    first = min(fs.samples, int(np.ceil(frame_runs.CONTACT_WINDOW / dt)))   # samples of the contact phase
     t_model, model = once(lambda: (lambda m: (m.dynamics, m.impact_modes, m))(frame_of(cfg))[2])
     t_casadi, _ = once(lambda: frame_runs._runner(model, first, THREADS))    # cached: the sweep reuses it
     t_first, ref = once(lambda: frame_sweep(cfg, v0, POINTS, THREADS))
     t_lumped_first, _ = once(lambda: curve_for_config(lumped_cfg))
+    cfg_cv = cfg.with_changes({"model.frame.contact": "cvodes"})
+    frame_sweep(cfg_cv, v0, POINTS, THREADS)                  # its model and integrator built
     phi = model.impact_modes.at(xs).T
+    speeds = np.full(phi.shape[1], v0)
     timing, res = interleaved({
         "frame": lambda: frame_sweep(cfg, v0, POINTS, THREADS),
         "lumped": lambda: curve_for_config(lumped_cfg),
-        "contact": lambda: frame_runs._integrate(model, phi, np.full(phi.shape[1], v0), first, THREADS),
+        "contact": lambda: contact_states(model, phi, speeds, first),
+        "contact_cvodes": lambda: frame_runs._integrate(model, phi, speeds, first, THREADS),
+        "frame_cvodes": lambda: frame_sweep(cfg_cv, v0, POINTS, THREADS),
     }, args.repeat)
     frame_t = timing["frame"]
-    rows.append(("frame sweep (6 modes, 2 thr)", frame_t, frame_t, "the reference of the next two"))
-    rows.append(("  of which CVODES contact phase", timing["contact"], frame_t, f"the first {first} samples"))
+    rows.append(("frame sweep (6 modes, 2 thr)", frame_t, frame_t, "the reference of the rows to the lumped"))
+    rows.append(("  of which the contact phase", timing["contact"], frame_t,
+                 f"collocation, the first {first} samples"))
+    rows.append(("  the contact phase by CVODES", timing["contact_cvodes"], frame_t, "the mapped integrator"))
+    rows.append(("frame sweep, contact: cvodes", timing["frame_cvodes"], frame_t, "interleaved"))
     rows.append(("lumped curve_for_config (81 pts)", timing["lumped"], frame_t, "interleaved with the frame sweep"))
+    tight_cfg = cfg.with_changes({"model.frame.contact": "cvodes", "model.frame.rtol": 1e-11,
+                                  "model.frame.atol": 1e-14})
+    t_tight, tight = once(lambda: frame_sweep(tight_cfg, v0, POINTS, THREADS))
+    tight_agree = {"collocation": compare(ref.measures, tight.measures),
+                   "cvodes": compare(res["frame_cvodes"].measures, tight.measures)}
+    fig["tight_reference_s"] = t_tight
     fig["frame_model_build_s"] = t_model
     fig["frame_casadi_build_s"] = t_casadi
     fig["frame_first_call_s"] = t_first
@@ -306,7 +327,7 @@ def main(argv=None) -> int:
     sp_whole = compare(sp_m, whole.measures)
     rows.append(("frame sweep, split (CONTACT_WINDOW 6 ms)", timing_w["split"], timing_w["split"],
                  "the reference of the next"))
-    rows.append(("frame sweep, CVODES whole window", timing_w["whole"], timing_w["split"],
+    rows.append(("frame sweep, nonlinear whole window", timing_w["whole"], timing_w["split"],
                  f"interleaved; first call {t_whole_first:.2f} s"))
 
     # ---- 5. threads
@@ -358,14 +379,20 @@ def main(argv=None) -> int:
     print(f"truncation {fs.bending_modes} -> {args.truncation_modes} bending modes, max relative change over the "
           f"points: {changes(tr_change)}")
     print(f"  sweet spots ({fs.bending_modes} vs {args.truncation_modes}): {shifts(tr_spots)}")
-    print(f"contact window split vs CVODES over the whole window, max relative difference: {changes(cw_agree)}")
+    print(f"contact window split vs the nonlinear model over the whole window, max relative difference: "
+          f"{changes(cw_agree)}")
     print(f"  sweet spots: {shifts(cw_spots)}")
-    print(f"scipy vs CVODES over the whole window: {changes(sp_whole)}")
+    print(f"scipy vs the nonlinear model over the whole window: {changes(sp_whole)}")
+    print(f"against CVODES at rtol 1e-11, atol 1e-14 ({t_tight:.1f} s): collocation "
+          f"{changes(tight_agree['collocation'])}")
+    print(f"  CVODES at rtol {fs.rtol:g}: {changes(tight_agree['cvodes'])}")
     print(f"threads 1 vs 2: largest absolute difference of any measure {th_same:.1e}")
     print()
     ratios = {
         "frame_over_lumped": frame_t["best"] / timing["lumped"]["best"],
         "frame_over_lumped_median": frame_t["median"] / timing["lumped"]["median"],
+        "contact_cvodes_over_collocation": timing["contact_cvodes"]["best"] / timing["contact"]["best"],
+        "sweep_cvodes_over_collocation": timing["frame_cvodes"]["best"] / frame_t["best"],
         "scipy_over_frame": sp_t["best"] / sp_ref["best"],
         "truncated_over_default": tr_t["best"] / tr_ref["best"],
         "whole_over_split": timing_w["whole"]["best"] / timing_w["split"]["best"],
@@ -374,9 +401,11 @@ def main(argv=None) -> int:
     }
     print(f"frame / lumped: {ratios['frame_over_lumped']:.1f} x (best; medians {ratios['frame_over_lumped_median']:.1f}"
           f" x; aim <= 3)")
+    print(f"contact phase, CVODES / collocation: {ratios['contact_cvodes_over_collocation']:.1f} x; the sweep "
+          f"{ratios['sweep_cvodes_over_collocation']:.1f} x")
     print(f"frame vs scipy solve_ivp {args.scipy_method}: {ratios['scipy_over_frame']:.0f} times faster")
     print(f"{args.truncation_modes} / {fs.bending_modes} modes: {ratios['truncated_over_default']:.1f} x the time")
-    print(f"CVODES whole window / split: {ratios['whole_over_split']:.2f} x the time")
+    print(f"nonlinear whole window / split: {ratios['whole_over_split']:.2f} x the time")
     print(f"1 thread / 2 threads: {ratios['threads_1_over_2']:.2f} "
           f"(best; medians {ratios['threads_1_over_2_median']:.2f})")
     load_end = load()
@@ -387,7 +416,7 @@ def main(argv=None) -> int:
         fig.update({"rows": out_rows, "ratios": ratios, "scipy_agreement": sp_agree, "truncation_change": tr_change,
                     "truncation_spots": tr_spots, "contact_window_agreement": cw_agree,
                     "scipy_vs_whole_window": sp_whole, "contact_window_spots": cw_spots,
-                    "threads_max_abs_diff": th_same, "load_end": load_end, "total_s": total})
+                    "threads_max_abs_diff": th_same, "tight_agreement": tight_agree, "load_end": load_end, "total_s": total})
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(fig, indent=2))
         print(f"figures saved to {args.json}")

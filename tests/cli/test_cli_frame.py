@@ -34,7 +34,7 @@ CLAMPED_COR_MAX = 0.85
 #: The documented defaults of model.frame (src/racketopt/config/frame_section.py's table).
 DEFAULT_SETUP = {"hand": "held", "elements": 34, "bending_modes": 6, "damping_ratio": 0.005,
                  "stiffness_factors": [1.0, 1.0, 1.0], "window": 0.030, "samples": 1500, "rtol": 1e-7, "atol": 1e-10,
-                 "hand_stiffness": 2.0e4, "hand_damping": 60.0}
+                 "contact": "collocation", "hand_stiffness": 2.0e4, "hand_damping": 60.0}
 
 
 def strict_json(text: str):
@@ -103,6 +103,7 @@ def test_sweep_covers_the_strung_face_and_finds_three_sweet_spots(workdir, capsy
     assert spots["vibration"]["from_tip_cm"] == pytest.approx(spots["node_mode_1"]["from_tip_cm"], abs=0.5)
     model = s["provenance"]["model"]
     assert model["kind"] == "frame" and close(model["setup"], DEFAULT_SETUP)
+    assert model["integrator"].startswith("exponential collocation")
 
 
 def test_simulate_at_a_point_from_the_tip(workdir, capsys):

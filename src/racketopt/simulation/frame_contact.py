@@ -11,24 +11,27 @@ compression, d' its rate)::
 Each step of length h takes the linear part exactly, by the matrix exponential of ``A`` (the
 bending modes up to kHz, the bed's membrane mode), and the forces as the quadratic in time
 through their values at the step's start, middle and end (collocation at the Lobatto nodes 0,
-1/2, 1: an exponential collocation method, Hochbruck & Ostermann, Acta Numerica 2010, section
-2.3). The end and middle values are found by Newton's method on four numbers per impact, the
-ball's force with its exact derivative, the cubic term by fixed point (its pull on the
-collocation values is about 1e-2 of the ball's). The integrals of ``exp(A (h - s))`` against
-the quadratic come from one exponential of a larger matrix that carries the quadratic's
-coefficients as states (Van Loan, IEEE TAC 1978; Al-Mohy & Higham's phi-functions), built once
-per impact point.
+1/2, 1: an exponential collocation method, Hochbruck & Ostermann, "Exponential integrators",
+Acta Numerica 19, 2010, section 2). The end and middle values are found by Newton's method on
+four numbers per impact, the ball's force with its exact derivative, the cubic term by fixed
+point (its pull on the collocation values is about 1e-2 of the ball's). The integrals of
+``exp(A (h - s))`` against the quadratic come from one exponential of a larger matrix that
+carries the quadratic's coefficients as states (Van Loan, "Computing integrals involving the
+matrix exponential", IEEE TAC 1978), built once per impact point.
 
 The ball's force has a corner where it leaves (the clip at zero); a step through it would
 lose the method's order. The step in which the ball leaves is split at the release: the law
-continued past zero gives the force's quadratic, whose root is the release time, and the step
-is taken again as the law up to that time and the free ball after it.
+continued from the steps before gives the force's quadratic, whose root is the release time, and
+the step is taken again as the law up to that time and the free ball after it. From first touch
+the force grows as t^1.5, which a quadratic over a whole step follows poorly: the first step is
+taken as steps doubling from h/64.
 
 Why not CVODES here: its steps follow the accuracy of the top bending mode (3.1 kHz with six,
 about 975 steps per impact over 6 ms), where this method takes the frame's modes exactly and
-steps on the sample grid at most :data:`MAX_STEP` (301 steps). Against CVODES at rtol 1e-11 the
-measures agree within 1e-6 at 7-70 m/s, as CVODES's own at its default rtol 1e-7 do
-(docs/frame.md section 4; tests/simulation/test_simulation_frame_contact.py).
+steps on the sample grid, at most :data:`MAX_STEP` (301 steps, a few times fewer operations, in
+numpy over all the points at once). Against CVODES at rtol 1e-11 the measures agree within
+1-3e-8 at 7-25 m/s, closer than CVODES's own at its default rtol 1e-7 (1-16e-8); the method is
+third order (docs/frame.md section 4; tests/simulation/test_simulation_frame_contact.py).
 """
 
 from __future__ import annotations
