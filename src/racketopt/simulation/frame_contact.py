@@ -210,19 +210,25 @@ class _Steps:
 
 
 def _ball(model: FrameModel, d: np.ndarray, rate: np.ndarray, clip: bool = True):
-    """The ball's force at compressions ``d`` [m] and rates ``rate`` [m/s], its derivatives in both, and the law unclipped.
+    """The ball's force at compressions ``d`` [m] and rates ``rate`` [m/s], and its derivatives in both.
 
     ``clip`` False continues the law past zero (the ball still pressed: the release's root).
     """
     law = model.ball
     dp = np.maximum(d, 0.0)
+    if law.exponent == 1.5 and law.damping_exponent == 1.0:        # the shipped law: no division, fewer steps
+        root = np.sqrt(dp)
+        dash = law.damping * dp
+        law_force = (law.stiffness * root + law.damping * rate) * dp
+        on = (law_force > 0) if clip else (dp > 0)
+        return on * law_force, on * (1.5 * law.stiffness * root + law.damping * rate), on * dash
     spring = law.stiffness * _power(dp, law.exponent)
     dash = law.damping * _power(dp, law.damping_exponent)
     law_force = spring + dash * rate
     on = (law_force > 0) if clip else (dp > 0)
     safe = dp + (dp == 0)                                       # d^(n-1) as d^n / d, 0 where d is 0
     by_d = on * (law.exponent * spring + law.damping_exponent * dash * rate) / safe
-    return on * law_force, by_d, on * dash, (dp > 0) * law_force
+    return on * law_force, by_d, on * dash
 
 
 def _forces(model: FrameModel, z: np.ndarray) -> np.ndarray:
@@ -253,15 +259,17 @@ def _newton(model: FrameModel, steps: _Steps, v: np.ndarray, guess: np.ndarray, 
     active = np.ones(u.shape[1], dtype=bool)
     for _ in range(NEWTON_MAX):
         z = base + np.einsum("ijp,jp->ip", resp, u)
-        force, by_d, by_r, _ = _ball(model, z[2:4], z[4:6], clip)
+        force, by_d, by_r = _ball(model, z[2:4], z[4:6], clip)
         x = z[0:2]
         delta[0:2] = u[0:2] - cubic * (x * x * x)
         gk = by_d[:, None] * on_d + by_r[:, None] * on_r        # (2 nodes, 4 unknowns, points)
         rhs = u[2:4] - force + gk[:, 0] * delta[0] + gk[:, 1] * delta[1]
-        a, b, c, d = 1.0 - gk[0, 2], -gk[0, 3], -gk[1, 2], 1.0 - gk[1, 3]
-        det = a * d - b * c
-        delta[2] = (d * rhs[0] - b * rhs[1]) / det
-        delta[3] = (a * rhs[1] - c * rhs[0]) / det
+        # (I - G) dF = rhs, G = gk's force columns, by Cramer's rule
+        g = gk[:, 2:4]
+        keep0, keep1 = 1.0 - g[0, 0], 1.0 - g[1, 1]
+        det = keep0 * keep1 - g[0, 1] * g[1, 0]
+        delta[2] = (keep1 * rhs[0] + g[0, 1] * rhs[1]) / det
+        delta[3] = (keep0 * rhs[1] + g[1, 0] * rhs[0]) / det
         delta *= active
         u -= delta
         active &= (np.abs(delta) > NEWTON_TOL * (1.0 + np.abs(u))).any(axis=0)
@@ -316,13 +324,6 @@ def _lagrange(s) -> np.ndarray:
 _PREDICT = np.kron(np.eye(2), _lagrange([1.5, 2.0]).T)
 #: The same for a next step twice as long (the graded start): the fractions 2 and 3.
 _PREDICT_DOUBLED = np.kron(np.eye(2), _lagrange([2.0, 3.0]).T)
-
-
-def _law(model: FrameModel, d: np.ndarray, rate: np.ndarray) -> np.ndarray:
-    """The ball's law ``k d^n + c d^m d'`` unclipped where the ball is pressed, 0 where it is not."""
-    law = model.ball
-    dp = np.maximum(d, 0.0)
-    return (dp > 0) * (law.stiffness * _power(dp, law.exponent) + law.damping * _power(dp, law.damping_exponent) * rate)
 
 
 def _released(model: FrameModel, systems: tuple, h: float, y: np.ndarray, u0: np.ndarray,
@@ -408,9 +409,8 @@ def contact_states(model: FrameModel, phi: np.ndarray, v0: np.ndarray, samples: 
         ahead = _PREDICT_DOUBLED if 0 < k < first - 1 else _PREDICT
         guess = ahead @ np.concatenate([u0[0:1], u[0:2], u0[1:2], u[2:4]])
         u0 = u[1::2].copy()                                          # [q(1), F(1)]: the next step's start
-        if u0[1].any() or full[:, size + 1].any():
-            # d and d' at the step's end: the ball's states less the bed's
-            leaving = (full[:, size + 1] > 0) & (_law(model, y[:, -2] - y[:, -4], y[:, -1] - y[:, -3]) <= 0)
+        if full[:, size + 1].any():
+            leaving = (full[:, size + 1] > 0) & (u0[1] == 0)            # pressed at the start, the clip at the end
             if leaving.any():
                 idx = np.flatnonzero(leaving)
                 was = np.stack([full[idx, size + 1], law[2, idx], law[3, idx]])

@@ -24,7 +24,7 @@ from ..model.frame.dynamics import OUTPUT_NAMES
 from ..model.frame.model import FrameModel
 from .frame_contact import MAX_STEP, contact_states, free_systems
 from .interrupts import interruptible
-from .numeric import quiet_native_output
+from .numeric import one_blas_thread, quiet_native_output
 
 #: Impact points per mapped call (the rest go in further calls): a bound on memory.
 CHUNK = 81
@@ -243,6 +243,12 @@ def run_frame(model: FrameModel, positions, v0, threads: int = 2, keep_states: b
     IntegrationError
         When CVODES fails at any point, or a run is not finite.
     """
+    with one_blas_thread():
+        return _run_frame(model, positions, v0, threads, keep_states)
+
+
+def _run_frame(model: FrameModel, positions, v0, threads: int, keep_states: bool) -> FrameRuns:
+    """:func:`run_frame`'s work, BLAS on one thread."""
     positions = np.atleast_1d(np.asarray(positions, dtype=float))
     speeds = np.broadcast_to(np.asarray(v0, dtype=float), positions.shape).copy()
     setup = model.setup

@@ -17,11 +17,13 @@ import threading
 
 import casadi as ca
 import numpy as np
+from threadpoolctl import ThreadpoolController
 
 from ..errors import IntegrationError
 from .interrupts import interruptible
 
 _local = threading.local()
+_blas: list = []                                    # the ThreadpoolController, made on first use (2 ms)
 _quiet_lock = threading.RLock()
 _quiet_state = {"depth": 0, "file": None}
 
@@ -43,6 +45,21 @@ CVODES_ADVICE = {
     "CV_MEM_FAIL": "out of memory: fewer samples or impact points",
 }
 _FLAG = re.compile(r"\b(CV_[A-Z_]+)\b")
+
+
+def one_blas_thread():
+    """A context in which numpy's BLAS (OpenBLAS) runs on one thread.
+
+    The frame's runs are many small products (matrices of 20-26 rows, over the impact points): the
+    second BLAS thread never helps them, and OpenBLAS keeps it spinning between calls, a whole core
+    for nothing, which slowed the runs beside it (CVODES's map, the browser of the explorer). An
+    81-point frame sweep took 0.16 s wall and 0.56 s of CPU with two BLAS threads, 0.15 s and 0.15 s
+    with one (benchmarks/README.md, run 9). threadpoolctl (the well-kept library scikit-learn uses for
+    this) sets it at run time, whatever was imported first; about 35 µs a use.
+    """
+    if not _blas:
+        _blas.append(ThreadpoolController())
+    return _blas[0].limit(limits=1, user_api="blas")
 
 
 @contextlib.contextmanager
