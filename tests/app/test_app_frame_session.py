@@ -25,7 +25,8 @@ def _spots_cm(sweep) -> dict:
 
 
 def test_the_sweet_spots_are_the_81_point_sweep_s_before_and_after_knobs(session, frame_config):
-    reference = _spots_cm(frame_sweep(frame_config(SMALL)))       # the sweep command's path: all 81 points
+    # the sweep command's path, all 81 points, on the explorer's integrator (frame_session.LIVE_CONTACT)
+    reference = _spots_cm(frame_sweep(frame_config({**SMALL, "model.frame.contact": frame_session.LIVE_CONTACT})))
     v = session.current_views
     assert {k: c for k, (c, _v) in v.spots.items()} == pytest.approx(reference, abs=1e-6)
     assert v.from_tip_cm.size < 40                                  # from fewer impacts than the sweep's
@@ -33,7 +34,7 @@ def test_the_sweet_spots_are_the_81_point_sweep_s_before_and_after_knobs(session
         ok, message = session.set_knob(name, value)
         assert ok, message
     changed = frame_config({**SMALL, "racket.string_tension_lb": 45, "model.params.v0": 18.0,
-                            "model.frame.hand": "free"})
+                            "model.frame.hand": "free", "model.frame.contact": frame_session.LIVE_CONTACT})
     reference = _spots_cm(frame_sweep(changed))
     assert {k: c for k, (c, _v) in session.current_views.spots.items()} == pytest.approx(reference, abs=1e-6)
     rows = {label: (base, cur) for label, base, cur, _unit in session.number_rows()}
@@ -42,6 +43,18 @@ def test_the_sweet_spots_are_the_81_point_sweep_s_before_and_after_knobs(session
     assert session.current_views.held_shapes is None
     session.reset()
     assert session.current is session.baseline
+
+
+def test_the_explorer_runs_cvodes_in_the_contact_phase_unless_the_config_names_an_integrator(frame_config):
+    """A handful of impacts an update: CVODES mapped over both cores is the faster there (frame_session.LIVE_CONTACT);
+    a config that names model.frame.contact keeps it, and the knobs keep the choice."""
+    chosen = frame_session.FrameExplorerSession(frame_config(SMALL))
+    assert chosen.current.frame.contact == "cvodes" and chosen.baseline.frame.contact == "cvodes"
+    ok, message = chosen.set_knob("tension_lb", 50)
+    assert ok, message
+    assert chosen.current.frame.contact == "cvodes"
+    named = frame_session.FrameExplorerSession(frame_config({**SMALL, "model.frame.contact": "collocation"}))
+    assert named.current.frame.contact == "collocation"
 
 
 def test_the_impact_point_is_the_frame_impact_there_and_reruns_only_it(session, monkeypatch):

@@ -60,6 +60,25 @@ SHOWN_MODES = 3
 HISTORY_SAMPLES = 600
 
 
+#: The contact phase's integrator of the explorer's runs, unless the config names one: an update runs a
+#: handful of impacts (12 for a ball speed, 1 for a point), where CVODES mapped over both cores is
+#: faster than the collocation, whose numpy steps cost about the same for 1 impact as for 12 (1 impact:
+#: 8 against 39 ms; 12: 46 against 53; 81: 330 against 110). The two agree within 2e-7 (docs/frame.md,
+#: section 4): the curves are the same to the eye.
+LIVE_CONTACT = "cvodes"
+
+
+def live_contact(cfg: Config) -> Config:
+    """``cfg`` with :data:`LIVE_CONTACT` as its ``model.frame.contact``, unless it names one itself."""
+    frame = ((cfg.raw.get("model") or {}).get("frame")) or {}
+    if "contact" in frame:
+        return cfg
+    raw = copy.deepcopy(cfg.raw)
+    raw.setdefault("model", {})
+    raw["model"]["frame"] = {**frame, "contact": LIVE_CONTACT}
+    return from_dict(raw, source=cfg.source, name=cfg.name)
+
+
 @dataclass(frozen=True)
 class FrameViews:
     """Everything the frame explorer draws for one design (positions in cm from the tip).
@@ -134,6 +153,7 @@ class FrameExplorerSession:
     kind = "frame"
 
     def __init__(self, cfg: Config, workdir: str | Path | None = None):
+        cfg = live_contact(cfg)
         self.baseline = self.current = cfg
         self.workdir = Path(workdir or Path.cwd()).resolve()
         model = frame_of(cfg)
