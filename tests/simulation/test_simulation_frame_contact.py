@@ -114,3 +114,15 @@ def test_contact_cvodes_is_the_integrator_the_setup_names(frame_pure_drive):
     ma, mb = measures(a), measures(b)
     for name in MEASURES:
         assert np.allclose(getattr(ma, name), getattr(mb, name), rtol=2e-7, atol=0), name
+
+
+def test_a_step_whose_newton_meets_a_nan_fails_rather_than_converges(frame_pure_drive):
+    """A correction that is not finite keeps the point unconverged (NaN compares false with any tolerance)."""
+    phi = frame_pure_drive.impact_modes.at([0.5, 0.6]).T
+    a, b, c = frame_contact.impact_systems(frame_pure_drive, phi)
+    steps = frame_contact._Steps.of_lengths(a, b, c, np.full(2, 2e-5))
+    start = np.zeros((2, a.shape[1] + 2))
+    start[:, a.shape[1] - 1] = 25.0                                 # the ball's speed
+    guess = np.array([[0.0, np.nan], [0.0, 0.0], [10.0, 10.0], [20.0, 20.0]])
+    _, converged = frame_contact._newton(frame_pure_drive, steps, start, guess)
+    assert list(converged) == [True, False]

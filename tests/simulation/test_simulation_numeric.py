@@ -39,3 +39,37 @@ def test_bad_input_size_is_rejected():
         assert "2x1" in str(exc)
     else:
         raise AssertionError("a 3-vector for a 2-vector input must be rejected")
+
+
+def test_one_blas_thread_limits_blas_and_blocks_in_two_threads_take_turns():
+    """Inside, BLAS has one thread; a second thread's block waits for the first to end (OpenBLAS takes the limit
+    back only from the thread that set it), and afterwards BLAS is as it was. (What a thread other than the main
+    one reads of the limit differs between OpenBLAS versions: not asserted.)"""
+    import threading
+
+    from threadpoolctl import threadpool_info
+
+    from racketopt.simulation.numeric import one_blas_thread
+
+    def blas_threads():
+        return [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
+
+    before = blas_threads()
+    order = []
+
+    def second():
+        with one_blas_thread():
+            order.append(("second", blas_threads()))
+
+    with one_blas_thread():
+        with one_blas_thread():                                      # nested: the outer block keeps the limit
+            pass
+        other = threading.Thread(target=second)
+        other.start()
+        other.join(0.3)
+        assert other.is_alive() and not order                     # waiting for this block
+        order.append(("first", blas_threads()))
+    other.join(5)
+    assert [name for name, _ in order] == ["first", "second"]
+    assert all(n == 1 for n in order[0][1])
+    assert blas_threads() == before

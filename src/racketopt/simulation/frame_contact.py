@@ -42,10 +42,11 @@ from scipy.linalg import expm
 from ..model.frame.model import FrameModel
 
 #: The longest collocation step [s]: the sample interval, cut into equal steps no longer than this.
-#: At 20 µs (the default grid's interval) the measures are within 1e-6 of CVODES at rtol 1e-11.
+#: At 20 µs (the default grid's interval) the measures are within 3e-8 of their scale of CVODES's at
+#: rtol 1e-11 (docs/frame.md, section 4).
 MAX_STEP = 2.0e-5
-#: The first sample interval is taken in steps that double from ``h / 2**GRADED_START`` (the ball's force
-#: is not smooth at first touch).
+#: The first step h is taken as steps that double from ``h / 2**GRADED_START`` (the ball's force is not
+#: smooth at first touch).
 GRADED_START = 6
 #: Newton's tolerance on the collocation values: relative to ``1 + |value|`` in N.
 NEWTON_TOL = 1e-6
@@ -272,9 +273,11 @@ def _newton(model: FrameModel, steps: _Steps, v: np.ndarray, guess: np.ndarray, 
         delta[3] = (keep0 * rhs[1] + g[1, 0] * rhs[0]) / det
         delta *= active
         u -= delta
-        active &= (np.abs(delta) > NEWTON_TOL * (1.0 + np.abs(u))).any(axis=0)
+        # (a correction that is not finite keeps the point active: it fails rather than "converges")
+        active &= ~(np.abs(delta) <= NEWTON_TOL * (1.0 + np.abs(u))).all(axis=0)
         if not active.any():
             break
+    u[2:4] = np.where(force == 0.0, 0.0, u[2:4])      # the ball off at a node: its force exactly zero there
     return u, ~active
 
 
@@ -291,7 +294,7 @@ def _cubic_only(model: FrameModel, base: np.ndarray, resp: np.ndarray, guess: np
         x = base[0:2] + np.einsum("ijp,jp->ip", on_x, u[0:2])
         delta = (u[0:2] - model.bed.cubic * (x * x * x)) * active
         u[0:2] -= delta
-        active &= (np.abs(delta) > NEWTON_TOL * (1.0 + np.abs(u[0:2]))).any(axis=0)
+        active &= ~(np.abs(delta) <= NEWTON_TOL * (1.0 + np.abs(u[0:2]))).all(axis=0)
         if not active.any():
             break
     if (base[2:4] + np.einsum("ijp,jp->ip", on_d, u[0:2]) > 0).any():
@@ -381,8 +384,8 @@ def contact_states(model: FrameModel, phi: np.ndarray, v0: np.ndarray, samples: 
     h = dt / per_sample
     a, b, c = impact_systems(model, phi)
     points, size = a.shape[:2]
-    # the first sample interval in steps h/64, h/64, h/32, ..., h/2: the ball's force grows from touch as
-    # t^n (n = 1.5), which a quadratic over one whole step follows poorly (1e-6 of the energy, lossless)
+    # the first step as steps h/64, h/64, h/32, ..., h/2: the ball's force grows from touch as t^n
+    # (n = 1.5), which a quadratic over one whole step follows poorly (6e-7 of the energy, lossless)
     graded = [_Steps.of_lengths(a, b, c, np.full(points, h / 2 ** GRADED_START))]
     for _ in range(GRADED_START):
         graded.append(graded[-1].doubled(c))
@@ -406,11 +409,12 @@ def contact_states(model: FrameModel, phi: np.ndarray, v0: np.ndarray, samples: 
         start, y = y, _matvec(step.update, full)
         law = guess                                                  # the force continued, for a release
         # the next step's first guess: this one's quadratics extrapolated (over a step twice as long while graded)
-        ahead = _PREDICT_DOUBLED if 0 < k < first - 1 else _PREDICT
+        ahead = _PREDICT_DOUBLED if 0 < k < first else _PREDICT
         guess = ahead @ np.concatenate([u0[0:1], u[0:2], u0[1:2], u[2:4]])
         u0 = u[1::2].copy()                                          # [q(1), F(1)]: the next step's start
         if full[:, size + 1].any():
-            leaving = (full[:, size + 1] > 0) & (u0[1] == 0)            # pressed at the start, the clip at the end
+            # pressed at the start, off at the end (Newton sets an off node's force to exactly zero)
+            leaving = (full[:, size + 1] > 0) & (u0[1] == 0.0)
             if leaving.any():
                 idx = np.flatnonzero(leaving)
                 was = np.stack([full[idx, size + 1], law[2, idx], law[3, idx]])

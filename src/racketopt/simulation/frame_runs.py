@@ -1,13 +1,15 @@
-"""Runs of the frame model: CVODES while the ball is on the strings, the exact solution after.
+"""Runs of the frame model: the contact phase while the ball is on the strings, the exact solution after.
 
 While the ball presses on the strings the equations are nonlinear (the ball's law, the bed's
-stretch): CVODES integrates them from first touch over :data:`CONTACT_WINDOW`, one integrator
-per frame mapped over the impact points (``casadi.Function.map`` over threads; the mode values
-at the point are a parameter). Once the ball has left, frame, hand and bed are linear but for
-the bed's cubic term, whose share of the bed's force along that solution is checked
-below :data:`LINEAR_TOLERANCE` (else the point is integrated by CVODES to the end): the rest of
-the window is the exact solution of the linear system, stepped by its matrix exponential on
-the sample grid. A ball that would touch the strings again is integrated by CVODES to the end.
+stretch): they are integrated from first touch over :data:`CONTACT_WINDOW` by exponential
+collocation (:mod:`.frame_contact`), or with ``model.frame.contact: cvodes`` by CVODES, one
+integrator per frame mapped over the impact points (``casadi.Function.map`` over threads; the
+mode values at the point are a parameter). Once the ball has left, frame, hand and bed are
+linear but for the bed's cubic term, whose share of the bed's force along that solution is
+checked below :data:`LINEAR_TOLERANCE` (else the point is integrated by CVODES to the end): the
+rest of the window is the exact solution of the linear system, stepped by its matrix
+exponential on the sample grid. A ball that would touch the strings again, or a point whose
+collocation step Newton could not solve, is integrated by CVODES to the end.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from .numeric import one_blas_thread, quiet_native_output
 
 #: Impact points per mapped call (the rest go in further calls): a bound on memory.
 CHUNK = 81
-#: Time from first touch integrated by CVODES [s]: longer than the contacts at 5-60 m/s (a
+#: Time from first touch of the contact phase [s]: longer than the contacts at 5-60 m/s (a
 #: ball still on the strings then is integrated by CVODES to the end).
 CONTACT_WINDOW = 0.006
 #: The largest share of the bed's force the cubic term may reach along the exact linear solution after the
@@ -66,8 +68,9 @@ class FrameRuns:
     outputs : dict of str to ndarray
         Each of :data:`racketopt.model.frame.dynamics.OUTPUT_NAMES`: ``(points, samples)``.
     integrated : ndarray of bool
-        Points integrated by CVODES over the whole window (a second touch, or a bed too
-        deflected for the linear solution).
+        Points integrated by CVODES over the whole window (a ball still on the strings at
+        :data:`CONTACT_WINDOW`, a second touch, a bed too deflected for the linear solution, or a
+        collocation step Newton could not solve).
     states : ndarray or None
         ``(points, states, samples)`` when asked for (``keep_states``), else None.
     """
@@ -284,7 +287,7 @@ def _run_frame(model: FrameModel, positions, v0, threads: int, keep_states: bool
         if np.any(bad):
             states[bad] = _integrate(model, phi[:, bad], speeds[bad], total, threads)
             integrated = bad
-    elif np.any(failed):
+    elif np.any(failed):                                           # a window no longer than the contact phase
         states[failed] = _integrate(model, phi[:, failed], speeds[failed], total, threads)
     data = dyn.sampled_outputs(states, phi)
     if not np.all(np.isfinite(data)):

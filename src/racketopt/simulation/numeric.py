@@ -24,6 +24,8 @@ from .interrupts import interruptible
 
 _local = threading.local()
 _blas: list = []                                    # the ThreadpoolController, made on first use (2 ms)
+_blas_lock = threading.RLock()                      # one thread's one_blas_thread blocks at a time
+_blas_depth: list = [0]                             # its blocks inside one another
 _quiet_lock = threading.RLock()
 _quiet_state = {"depth": 0, "file": None}
 
@@ -47,6 +49,7 @@ CVODES_ADVICE = {
 _FLAG = re.compile(r"\b(CV_[A-Z_]+)\b")
 
 
+@contextlib.contextmanager
 def one_blas_thread():
     """A context in which numpy's BLAS (OpenBLAS) runs on one thread.
 
@@ -56,10 +59,23 @@ def one_blas_thread():
     81-point frame sweep took 0.16 s wall and 0.56 s of CPU with two BLAS threads, 0.15 s and 0.15 s
     with one (benchmarks/README.md, run 9). threadpoolctl (the well-kept library scikit-learn uses for
     this) sets it at run time, whatever was imported first; about 35 µs a use.
+
+    The limit is the process's, and OpenBLAS (0.3.31 here) takes it back only from the thread that set
+    it (set in one thread and restored in another, it stayed at one): blocks in several threads
+    therefore take turns (they would share the two cores anyway), and a block nested in another of
+    its thread leaves the limit to the outer one. The commands run their frames in the main thread.
     """
-    if not _blas:
-        _blas.append(ThreadpoolController())
-    return _blas[0].limit(limits=1, user_api="blas")
+    with _blas_lock:
+        if not _blas:
+            _blas.append(ThreadpoolController())
+        limiter = _blas[0].limit(limits=1, user_api="blas") if _blas_depth[0] == 0 else None
+        _blas_depth[0] += 1
+        try:
+            yield
+        finally:
+            _blas_depth[0] -= 1
+            if limiter is not None:
+                limiter.restore_original_limits()
 
 
 @contextlib.contextmanager
