@@ -126,3 +126,22 @@ def test_a_step_whose_newton_meets_a_nan_fails_rather_than_converges(frame_pure_
     guess = np.array([[0.0, np.nan], [0.0, 0.0], [10.0, 10.0], [20.0, 20.0]])
     _, converged = frame_contact._newton(frame_pure_drive, steps, start, guess)
     assert list(converged) == [True, False]
+
+
+def test_a_point_not_handed_over_goes_on_by_the_collocation_and_agrees_with_cvodes(frame_pure_drive, tight):
+    """At 70 m/s the bed's cubic term keeps half the face from the exact linear solution: those points go on by the
+    collocation from 6 ms to the end of the window (CVODES over the whole window had cost 4 times as much), and their
+    measures are the tight reference's within 1e-6 of their scale (measured: 5.3e-7, the peak force)."""
+    xs = frame_pure_drive.sheet.length - np.linspace(0.03, 0.33, 9)
+    runs = run_frame(frame_pure_drive, xs, 70.0, keep_states=True)
+    reference = run_frame(tight, xs, 70.0)
+    assert runs.integrated.any() and np.array_equal(runs.integrated, reference.integrated)
+    got, want = measures(runs), measures(reference)
+    for name in MEASURES:
+        a, b = getattr(got, name), getattr(want, name)
+        assert np.max(np.abs(a - b)) <= 1e-6 * np.max(np.abs(b)), name
+    # the continuation starts from the contact phase's own state at the hand-over's time
+    switch = int(np.ceil(frame_runs.CONTACT_WINDOW / (runs.t[1] - runs.t[0])))
+    phi = frame_pure_drive.impact_modes.at(xs).T
+    contact, _ = frame_contact.contact_states(frame_pure_drive, phi, np.full(len(xs), 70.0), switch)
+    assert np.array_equal(runs.states[:, :, switch], contact[:, :, -1])

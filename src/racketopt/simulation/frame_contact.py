@@ -358,18 +358,22 @@ def _released(model: FrameModel, systems: tuple, h: float, y: np.ndarray, u0: np
     return _matvec(after.update, np.concatenate([at_release, u_after.T], axis=1)), ok_before & ok_after
 
 
-def contact_states(model: FrameModel, phi: np.ndarray, v0: np.ndarray, samples: int) -> tuple[np.ndarray, np.ndarray]:
-    """The states of impacts from first touch over the first ``samples`` intervals of the sample grid.
+def contact_states(model: FrameModel, phi: np.ndarray, v0: np.ndarray | None, samples: int,
+                   start: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The states of impacts from first touch (or from ``start``) over ``samples`` intervals of the sample grid.
 
     Parameters
     ----------
     model : FrameModel
     phi : ndarray
         Mode values at the impact points ``(modes, points)``.
-    v0 : ndarray
-        Ball speed [m/s] at first touch, one per point.
+    v0 : ndarray or None
+        Ball speed [m/s] at first touch, one per point (None with ``start``).
     samples : int
         Sample intervals of ``model.setup``'s grid to cover.
+    start : ndarray, optional
+        ``(points, states)``: the states to go on from (the equations do not depend on time), the
+        ball on the strings or not; the first step is then not graded.
 
     Returns
     -------
@@ -386,13 +390,17 @@ def contact_states(model: FrameModel, phi: np.ndarray, v0: np.ndarray, samples: 
     points, size = a.shape[:2]
     # the first step as steps h/64, h/64, h/32, ..., h/2: the ball's force grows from touch as t^n
     # (n = 1.5), which a quadratic over one whole step follows poorly (6e-7 of the energy, lossless)
-    graded = [_Steps.of_lengths(a, b, c, np.full(points, h / 2 ** GRADED_START))]
-    for _ in range(GRADED_START):
-        graded.append(graded[-1].doubled(c))
-    steps = graded.pop()
-    graded.insert(0, graded[0])
-    y = np.zeros((points, size))
-    y[:, -1] = v0
+    if start is None:
+        graded = [_Steps.of_lengths(a, b, c, np.full(points, h / 2 ** GRADED_START))]
+        for _ in range(GRADED_START):
+            graded.append(graded[-1].doubled(c))
+        steps = graded.pop()
+        graded.insert(0, graded[0])
+        y = np.zeros((points, size))
+        y[:, -1] = v0
+    else:
+        graded, steps, y = [], _Steps.of_lengths(a, b, c, np.full(points, h)), np.array(start, dtype=float)
+    taken = 1 if graded else 0                                       # the steps of h the graded ones make up
     states = np.empty((points, size, samples + 1))
     states[:, :, 0] = y
     u0 = _forces(model, _matvec(c, y)).T                          # [q, F] at the step's start (2, points)
@@ -400,7 +408,7 @@ def contact_states(model: FrameModel, phi: np.ndarray, v0: np.ndarray, samples: 
     ok = np.ones(points, dtype=bool)
     full = np.empty((points, size + 6))                              # [y, q(0), F(0), u]
     first = len(graded)
-    for k in range(first + samples * per_sample - 1):             # the graded steps, then h's
+    for k in range(first + samples * per_sample - taken):          # the graded steps, then h's
         step = graded[k] if k < first else steps
         full[:, :size], full[:, size:size + 2] = y, u0.T
         u, converged = _newton(model, step, full[:, :size + 2], guess)
@@ -423,7 +431,7 @@ def contact_states(model: FrameModel, phi: np.ndarray, v0: np.ndarray, samples: 
                 ok[idx] &= fine
                 u0[:, idx] = _forces(model, _matvec(c[idx], y[idx])).T
                 guess[:, idx] = np.repeat(u0[:, idx], 2, axis=0)
-        done = k - first + 2                                         # steps of h taken, once the graded ones are
+        done = k - first + 1 + taken                                 # steps of h taken, once the graded ones are
         if done > 0 and done % per_sample == 0:
             states[:, :, done // per_sample] = y
     ok &= np.all(np.isfinite(states), axis=(1, 2))

@@ -6,10 +6,12 @@ collocation (:mod:`.frame_contact`), or with ``model.frame.contact: cvodes`` by 
 integrator per frame mapped over the impact points (``casadi.Function.map`` over threads; the
 mode values at the point are a parameter). Once the ball has left, frame, hand and bed are
 linear but for the bed's cubic term, whose share of the bed's force along that solution is
-checked below :data:`LINEAR_TOLERANCE` (else the point is integrated by CVODES to the end): the
+checked below :data:`LINEAR_TOLERANCE` (else the nonlinear model goes on to the end): the
 rest of the window is the exact solution of the linear system, stepped by its matrix
-exponential on the sample grid. A ball that would touch the strings again, or a point whose
-collocation step Newton could not solve, is integrated by CVODES to the end.
+exponential on the sample grid. A point the exact solution does not take over (a ball that would
+touch the strings again, or the cubic term too large) is integrated on to the end by the contact
+phase's integrator; one whose collocation step Newton could not solve, by CVODES over the whole
+window.
 """
 
 from __future__ import annotations
@@ -31,10 +33,10 @@ from .numeric import one_blas_thread, quiet_native_output
 #: Impact points per mapped call (the rest go in further calls): a bound on memory.
 CHUNK = 81
 #: Time from first touch of the contact phase [s]: longer than the contacts at 5-60 m/s (a
-#: ball still on the strings then is integrated by CVODES to the end).
+#: ball still on the strings then is integrated on to the end).
 CONTACT_WINDOW = 0.006
 #: The largest share of the bed's force the cubic term may reach along the exact linear solution after the
-#: hand-over (:func:`_linear_share`), else the point is integrated by CVODES to the end. The error it makes
+#: hand-over (:func:`_linear_share`), else the point is integrated on to the end. The error it makes
 #: is that of the measures, checked against CVODES over the whole window (the 8 catalogue frames x 15-40 m/s
 #: x 41 points, docs/frame.md section 4): the vibration within 2e-3 point by point, below the modal
 #: truncation's 4e-3; shock, e_A and contact time are the contact phase's, untouched. At 2 % (until run 7,
@@ -45,12 +47,17 @@ LINEAR_TOLERANCE = 5e-2
 def integration_of(setup) -> str:
     """How :func:`run_frame` integrates with ``setup`` (a :class:`~racketopt.config.frame_section.FrameSetup`),
     in words for a result's provenance."""
-    contact = (f"exponential collocation (nodes 0, 1/2, 1; steps of at most {MAX_STEP * 1e6:g} us, the first "
-               f"graded; the frame's modes exact)" if setup.contact == "collocation"
-               else f"cvodes (rtol {setup.rtol:g}, atol {setup.atol:g})")
+    if setup.contact == "collocation":
+        contact = (f"exponential collocation (nodes 0, 1/2, 1; steps of at most {MAX_STEP * 1e6:g} us, the first "
+                   f"graded; the frame's modes exact)")
+        rest = ("on to the end by the collocation (by cvodes over the whole window where a collocation step "
+                "Newton could not solve)")
+    else:
+        contact = f"cvodes (rtol {setup.rtol:g}, atol {setup.atol:g})"
+        rest = "by cvodes over the whole window"
     return (f"{contact} over the first {CONTACT_WINDOW * 1e3:g} ms from first touch, the exact linear solution after "
-            f"(the bed's cubic term under {LINEAR_TOLERANCE:g} of its force); a point not handed over (a second touch, "
-            f"the cubic term above it, a collocation step Newton could not solve) by cvodes over the whole window")
+            f"(the bed's cubic term under {LINEAR_TOLERANCE:g} of its force); a point not handed over (a ball still "
+            f"on the strings, a second touch, the cubic term above it) {rest}")
 
 
 @dataclass(frozen=True)
@@ -68,9 +75,10 @@ class FrameRuns:
     outputs : dict of str to ndarray
         Each of :data:`racketopt.model.frame.dynamics.OUTPUT_NAMES`: ``(points, samples)``.
     integrated : ndarray of bool
-        Points integrated by CVODES over the whole window (a ball still on the strings at
-        :data:`CONTACT_WINDOW`, a second touch, a bed too deflected for the linear solution, or a
-        collocation step Newton could not solve).
+        Points not handed over to the exact linear solution, whose whole window is the nonlinear
+        model's (a ball still on the strings at :data:`CONTACT_WINDOW`, a second touch, a bed too
+        deflected for the linear solution): by the collocation on to the end, or by CVODES over the
+        whole window with ``contact: cvodes`` or where a collocation step Newton could not solve.
     states : ndarray or None
         ``(points, states, samples)`` when asked for (``keep_states``), else None.
     """
@@ -285,7 +293,17 @@ def _run_frame(model: FrameModel, positions, v0, threads: int, keep_states: bool
             ok[np.flatnonzero(ok)[again | stretched]] = False
         bad = ~ok
         if np.any(bad):
-            states[bad] = _integrate(model, phi[:, bad], speeds[bad], total, threads)
+            whole = bad                                              # by CVODES over the whole window
+            if setup.contact == "collocation":
+                # the collocation goes on from its state at the hand-over's time to the end of the window
+                on = bad & ~failed
+                if np.any(on):
+                    rest, stuck = contact_states(model, phi[:, on], None, total - first, start=contact[on, :, -1])
+                    states[on, :, first:] = rest
+                    whole = failed.copy()
+                    whole[np.flatnonzero(on)[stuck]] = True
+            if np.any(whole):
+                states[whole] = _integrate(model, phi[:, whole], speeds[whole], total, threads)
             integrated = bad
     elif np.any(failed):                                           # a window no longer than the contact phase
         states[failed] = _integrate(model, phi[:, failed], speeds[failed], total, threads)
