@@ -171,7 +171,7 @@ class _Steps:
     """
 
     #: Rows of ``[x, d, d'] at 1/2, then at 1`` in the order of ``base`` and ``response``.
-    ROWS = [0, 3, 1, 4, 2, 5]
+    ROWS = (0, 3, 1, 4, 2, 5)
 
     def __init__(self, half: np.ndarray, c: np.ndarray):
         """From ``half`` ``(points, N + 6, N + 6)``, the exponential over half the step (:func:`_half_exponentials`)."""
@@ -182,17 +182,17 @@ class _Steps:
         unknowns = [lambda w, i=i, k=k: w[k][:, :, i] for i in range(2) for k in (1, 2)]
         known = np.concatenate([np.concatenate([c @ f, c @ w[0]], axis=2) for f, w in ((f_mid, w_mid), (f_end, w_end))],
                                axis=1)
-        self.base = np.ascontiguousarray(known[:, self.ROWS])
+        self.base = np.ascontiguousarray(known[:, list(self.ROWS)])
         resp = np.concatenate([np.stack([_matvec(c, pick(w)) for pick in unknowns], axis=2) for w in (w_mid, w_end)], axis=1)
-        self.response = np.ascontiguousarray(resp[:, self.ROWS].transpose(1, 2, 0))
+        self.response = np.ascontiguousarray(resp[:, list(self.ROWS)].transpose(1, 2, 0))
         self.update = np.concatenate([f_end, w_end[0], *(pick(w_end)[:, :, None] for pick in unknowns)], axis=2)
 
     @classmethod
-    def of_lengths(cls, a: np.ndarray, b: np.ndarray, c: np.ndarray, lengths: np.ndarray) -> "_Steps":
+    def of_lengths(cls, a: np.ndarray, b: np.ndarray, c: np.ndarray, lengths: np.ndarray) -> _Steps:
         """The steps of ``lengths`` [s], one per point of ``a``, ``b``, ``c`` (:func:`impact_systems`)."""
         return cls(_half_exponentials(a, b, lengths), c)
 
-    def doubled(self, c: np.ndarray) -> "_Steps":
+    def doubled(self, c: np.ndarray) -> _Steps:
         """The steps of twice the length, from this one's exponential without another (:func:`_doubled`)."""
         return _Steps(_doubled(self.half @ self.half, c.shape[2]), c)
 
@@ -202,7 +202,7 @@ class _Steps:
         g = [e[:, :size, size + 2 * j:size + 2 * j + 2] for j in range(3)]
         return e[:, :size, :size], [sum(_COEFFICIENTS[j, k] * g[j] for j in range(3)) for k in range(3)]
 
-    def take(self, idx) -> "_Steps":
+    def take(self, idx) -> _Steps:
         """The steps of the points ``idx``."""
         out = object.__new__(_Steps)
         out.base, out.update, out.half = self.base[idx], self.update[idx], self.half[idx]
