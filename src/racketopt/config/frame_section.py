@@ -29,7 +29,8 @@ at validation, naming its key):
 - ``model.params.v0`` of :data:`FRAME_V0` m/s: the fastest serve on record is 73 m/s (263 km/h);
   the ball law is fitted at 7-30 m/s, and below 1 m/s the contact outlasts any short window.
 - ``window_ms`` of at least :data:`MIN_WINDOW_MS`: longer than the longest contact these inputs
-  allow (12 ms: 1 m/s on a 10 lb, 200 in² bed), so a ball always leaves and e_A exists, and
+  allow (about 10 ms: 1 m/s on a 30 lb, 200 in² bed; 8.1-9.9 ms on three catalogue frames, the
+  Clash 100L held the longest), so a ball always leaves and e_A exists, and
   three periods of a 160 Hz first mode for the vibration's RMS.
 - ``samples`` at least one per :data:`MAX_SAMPLE_INTERVAL_MS` (the shortest contact, 1.9 ms at
   80 m/s, gets 8 samples for its release time and peak), and at most
