@@ -105,15 +105,15 @@ def test_where_the_simulation_would_not_hand_over_the_nlp_integrates_the_whole_w
 
 
 def test_the_tail_s_system_is_the_simulation_s_once_the_ball_has_gone(space):
-    """The NLP's post-contact matrix on the identity mass matrix is the simulation's (frame_contact.free_system)."""
-    from racketopt.simulation.frame_contact import free_system
+    """The NLP's post-contact matrix on the identity mass matrix is the simulation's (frame_contact.free_systems)."""
+    from racketopt.simulation.frame_contact import free_systems
 
     model = space.base
     dyn = model.dynamics
     phi = model.impact_modes.at([0.5]).T
     a = np.array(linear_system(ca.DM.eye(dyn.n), ca.DM(dyn.stiffness), ca.DM(dyn.damping), model.bed.stiffness,
                                model.bed.damping, model.bed.mass, ca.DM(phi)))
-    assert np.array_equal(a, free_system(model, phi[:, 0]))
+    assert np.array_equal(a, free_systems(model, phi[:, :1])[0])
 
 
 def test_a_solve_whose_optimum_the_simulation_does_not_hand_over_is_solved_again_whole(frame_config, monkeypatch):

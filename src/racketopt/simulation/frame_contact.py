@@ -39,6 +39,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
+from ..model.frame.ball import ball_force
 from ..model.frame.model import FrameModel
 
 #: The longest collocation step [s]: the sample interval, cut into equal steps no longer than this.
@@ -80,11 +81,6 @@ def free_systems(model: FrameModel, phi: np.ndarray) -> np.ndarray:
     a[:, 2 * n + 1, 2 * n] = -kb / ms
     a[:, 2 * n + 1, 2 * n + 1] = -cb / ms
     return a
-
-
-def free_system(model: FrameModel, phi_p: np.ndarray) -> np.ndarray:
-    """:func:`free_systems` at one point of mode values ``phi_p`` ``(modes,)``."""
-    return free_systems(model, np.asarray(phi_p, dtype=float)[:, None])[0]
 
 
 def impact_systems(model: FrameModel, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -160,7 +156,8 @@ def _doubled(whole: np.ndarray, size: int) -> np.ndarray:
 
 
 class _Steps:
-    """The collocation step at each point, for step lengths ``lengths`` [s]: what Newton and the update need.
+    """The collocation step at each point, from its exponential over half the step (:meth:`of_lengths` for
+    given lengths): what Newton and the update need.
 
     With the unknowns ``u = [q(1/2), q(1), F(1/2), F(1)]`` ``(4, points)``:
 
@@ -236,7 +233,7 @@ def _forces(model: FrameModel, z: np.ndarray) -> np.ndarray:
     """``[q, F]`` ``(points, 2)`` at ``z = [x, d, d']`` ``(points, 3)``."""
     out = np.empty((len(z), 2))
     out[:, 0] = model.bed.cubic * z[:, 0] ** 3
-    out[:, 1] = _ball(model, z[:, 1], z[:, 2])[0]
+    out[:, 1] = ball_force(model.ball, z[:, 1], z[:, 2], np.maximum)
     return out
 
 
@@ -414,7 +411,7 @@ def contact_states(model: FrameModel, phi: np.ndarray, v0: np.ndarray | None, sa
         u, converged = _newton(model, step, full[:, :size + 2], guess)
         ok &= converged
         full[:, size + 2:] = u.T
-        start, y = y, _matvec(step.update, full)
+        before, y = y, _matvec(step.update, full)
         law = guess                                                  # the force continued, for a release
         # the next step's first guess: this one's quadratics extrapolated (over a step twice as long while graded)
         ahead = _PREDICT_DOUBLED if 0 < k < first else _PREDICT
@@ -426,7 +423,7 @@ def contact_states(model: FrameModel, phi: np.ndarray, v0: np.ndarray | None, sa
             if leaving.any():
                 idx = np.flatnonzero(leaving)
                 was = np.stack([full[idx, size + 1], law[2, idx], law[3, idx]])
-                y[idx], fine = _released(model, (a[idx], b[idx], c[idx]), h, start[idx], full[idx, size:size + 2].T,
+                y[idx], fine = _released(model, (a[idx], b[idx], c[idx]), h, before[idx], full[idx, size:size + 2].T,
                                          was)
                 ok[idx] &= fine
                 u0[:, idx] = _forces(model, _matvec(c[idx], y[idx])).T
